@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs every Debian package pro_dueling needs (idempotent) and builds the
+# release binaries. Run as root on Debian 12: `bash scripts/setup.sh`.
+# Set PRO_DUELING_SKIP_BUILD=1 to install packages only.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+packages=(
+  # ROS 1 core, tools and the message definitions we generate Rust types from
+  ros-core python3-rostest rosbash python3-rosnode python3-rostopic python3-rosservice
+  python3-roslaunch python3-rosparam python3-rosmsg
+  ros-geometry-msgs ros-sensor-msgs ros-nav-msgs ros-std-msgs ros-std-srvs
+  ros-tf2-msgs ros-visualization-msgs ros-rosgraph-msgs
+  python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-std-msgs
+  python3-std-srvs python3-tf2-msgs python3-visualization-msgs python3-rosgraph-msgs
+  # physics, robot description tools, visualisation, off-screen screenshots
+  libbullet-dev pkg-config g++ liburdfdom-tools rviz xvfb imagemagick
+  # fonts for plot labels
+  fonts-dejavu-core libfontconfig1-dev libfreetype-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update
+  apt-get install -y --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all Debian packages present"
+fi
+
+if [[ "${PRO_DUELING_SKIP_BUILD:-0}" != 1 ]]; then
+  cd "$here"
+  cargo build --release --bins
+fi

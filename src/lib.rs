@@ -1,0 +1,2 @@
+//! pro_dueling: local path planning with Pro-Dueling DQN on ROS 1.
+pub mod model;

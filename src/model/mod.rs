@@ -1,0 +1,8 @@
+//! Description files -> plain Rust types. Never touches Bullet.
+pub mod geometry;
+pub mod robot;
+pub mod world;
+
+pub use geometry::{PlacedShape, Shape, TriangleMesh};
+pub use robot::{DiffDrive, Joint, JointKind, Laser, Link, OdometrySource, Robot};
+pub use world::{World, WorldModel};

@@ -1,0 +1,121 @@
+//! A robot description: URDF links and joints plus the Gazebo extension tags
+//! (diff-drive plugin, ray sensor) that a Gazebo user would write.
+//!
+//! CONTRACT (shared by model/ and sim/): the type shapes below are agreed;
+//! fields may be added, not renamed or removed, without telling the others.
+
+use super::geometry::PlacedShape;
+use nalgebra::{Isometry3, Vector3};
+use std::path::PathBuf;
+
+/// A parsed robot description.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    pub name: String,
+    /// Name of the root link (for a TurtleBot-like robot: `base_footprint`,
+    /// which lies on the ground plane, z = 0).
+    pub root_link: String,
+    pub links: Vec<Link>,
+    pub joints: Vec<Joint>,
+    /// From `libgazebo_ros_diff_drive.so`, or fallbacks from the URDF alone.
+    pub diff_drive: DiffDrive,
+    /// From `<gazebo reference=..><sensor type="ray">`, if any.
+    pub laser: Option<Laser>,
+    /// File the description came from (for error messages).
+    pub source: PathBuf,
+    /// The URDF text as read, for `robot_description`.
+    pub urdf_xml: String,
+}
+
+#[derive(Debug, Clone)]
+pub struct Link {
+    pub name: String,
+    /// Collision shapes, poses relative to this link's frame.
+    pub collisions: Vec<PlacedShape>,
+    /// Visual shapes, poses relative to this link's frame.
+    pub visuals: Vec<PlacedShape>,
+    /// Mass in kg (0 when the URDF has no `<inertial>`).
+    pub mass: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    Fixed,
+    Continuous,
+    Revolute,
+    Prismatic,
+    Floating,
+    Planar,
+}
+
+#[derive(Debug, Clone)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    pub parent: String,
+    pub child: String,
+    /// Pose of the child frame in the parent frame at zero joint position.
+    pub origin: Isometry3<f64>,
+    /// Unit axis in the joint frame.
+    pub axis: Vector3<f64>,
+}
+
+/// Where odometry comes from, as the Gazebo plugin's `odometrySource`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OdometrySource {
+    /// Ground truth from the simulator (`world`, Gazebo's default `1`).
+    World,
+    /// Integrated from wheel encoders (`encoder`, `0`).
+    Encoder,
+}
+
+/// Parameters of Gazebo's `libgazebo_ros_diff_drive.so` plugin.
+#[derive(Debug, Clone)]
+pub struct DiffDrive {
+    pub left_joint: String,
+    pub right_joint: String,
+    /// Distance between the wheel centres, in metres.
+    pub wheel_separation: f64,
+    /// Wheel diameter, in metres.
+    pub wheel_diameter: f64,
+    /// Acceleration limit at the wheel rim, in m/s^2, as the plugin applies
+    /// it (0 = unlimited).
+    pub wheel_acceleration: f64,
+    /// Torque limit per wheel, in N·m.
+    pub wheel_torque: f64,
+    pub command_topic: String,
+    pub odometry_topic: String,
+    pub odometry_frame: String,
+    pub robot_base_frame: String,
+    /// Odometry and wheel tf publication rate, in Hz.
+    pub update_rate: f64,
+    pub odometry_source: OdometrySource,
+    pub publish_odom_tf: bool,
+    pub publish_wheel_tf: bool,
+    pub publish_wheel_joint_state: bool,
+}
+
+/// A planar ray sensor (`<sensor type="ray">` with the laser plugin).
+#[derive(Debug, Clone)]
+pub struct Laser {
+    /// Link the sensor is attached to (`<gazebo reference=...>`).
+    pub link: String,
+    /// Sensor `<pose>` relative to that link.
+    pub pose: Isometry3<f64>,
+    /// Scans per second, in Hz.
+    pub update_rate: f64,
+    pub samples: u32,
+    /// Angles in radians, counter-clockwise from the sensor's +x axis.
+    pub min_angle: f64,
+    pub max_angle: f64,
+    /// Ranges in metres.
+    pub range_min: f64,
+    pub range_max: f64,
+    pub range_resolution: f64,
+    /// Gaussian noise on each range, in metres (0 = none).
+    pub noise_mean: f64,
+    pub noise_stddev: f64,
+    /// From the laser plugin: `topicName` and `frameName`.
+    pub topic: String,
+    pub frame: String,
+}
