@@ -40,3 +40,18 @@ pub struct PlacedShape {
     pub pose: Isometry3<f64>,
     pub shape: Shape,
 }
+
+/// A pose in the ground plane: position in metres, heading in radians
+/// (counter-clockwise from +x), in whatever frame the owner states.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Pose2 {
+    pub x: f64,
+    pub y: f64,
+    pub yaw: f64,
+}
+
+impl Pose2 {
+    pub const fn new(x: f64, y: f64, yaw: f64) -> Self {
+        Self { x, y, yaw }
+    }
+}
