@@ -1,3 +1,4 @@
 //! pro_dueling: local path planning with Pro-Dueling DQN on ROS 1.
 pub mod bullet;
 pub mod model;
+pub mod sim;

@@ -8,6 +8,7 @@
 #include "pro_dueling/src/bullet/bridge.rs.h"
 
 #include <btBulletCollisionCommon.h>
+#include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
 
 #include <algorithm>
 #include <cmath>
@@ -183,6 +184,123 @@ struct RobotContactCallback : public btCollisionWorld::ContactResultCallback {
   }
 };
 
+// Exact ray intersections for the primitives the worlds are made of. Bullet's
+// generic ray-versus-convex casts (subsimplex or GJK) stop within a tolerance
+// and were measured 3-5 mm off on cylinders at 1-2 m; a laser needs better.
+// Each works in the shape frame with ray o + t d, t in [0, t_max], and
+// returns the entry distance (0 when o is inside) or a negative value.
+
+// Intersects [lo, hi] with the ray interval of the slab |o + t d| <= h.
+bool clip_slab(double o, double d, double h, double& lo, double& hi) {
+  if (std::abs(d) < 1e-300) return std::abs(o) <= h;
+  double t0 = (-h - o) / d, t1 = (h - o) / d;
+  if (t0 > t1) std::swap(t0, t1);
+  lo = std::max(lo, t0);
+  hi = std::min(hi, t1);
+  return lo <= hi;
+}
+
+// Intersects [lo, hi] with the ray interval inside the quadric
+// a t^2 + 2 b t + c <= 0 (a >= 0); covers circles and spheres.
+bool clip_quadric(double a, double b, double c, double& lo, double& hi) {
+  if (a < 1e-300) return c <= 0.0;
+  const double disc = b * b - a * c;
+  if (disc < 0.0) return false;
+  const double root = std::sqrt(disc);
+  lo = std::max(lo, (-b - root) / a);
+  hi = std::min(hi, (-b + root) / a);
+  return lo <= hi;
+}
+
+double entry(double lo, double hi, double t_max) {
+  lo = std::max(lo, 0.0);
+  return (lo <= hi && lo <= t_max) ? lo : -1.0;
+}
+
+// Returns the hit distance along the world ray, -1 for a miss, or NAN when
+// the shape has no exact routine here.
+double exact_ray(const btCollisionObject* obj, const btVector3& from, const btVector3& dir,
+                 double t_max) {
+  const btCollisionShape* shape = obj->getCollisionShape();
+  const int type = shape->getShapeType();
+  if (type != BOX_SHAPE_PROXYTYPE && type != CYLINDER_SHAPE_PROXYTYPE &&
+      type != SPHERE_SHAPE_PROXYTYPE) {
+    return std::nan("");
+  }
+  const btTransform& t = obj->getWorldTransform();
+  const btVector3 lo3 = t.invXform(from);
+  const btVector3 ld3 = t.getBasis().transpose() * dir;
+  const double o[3] = {lo3.x(), lo3.y(), lo3.z()};
+  const double d[3] = {ld3.x(), ld3.y(), ld3.z()};
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  if (type == BOX_SHAPE_PROXYTYPE) {
+    const btVector3 h = static_cast<const btBoxShape*>(shape)->getHalfExtentsWithMargin();
+    for (int k = 0; k < 3; ++k) {
+      if (!clip_slab(o[k], d[k], h[k], lo, hi)) return -1.0;
+    }
+  } else if (type == CYLINDER_SHAPE_PROXYTYPE) {
+    const auto* cyl = static_cast<const btCylinderShape*>(shape);
+    if (cyl->getUpAxis() != 2) return std::nan("");
+    const btVector3 h = cyl->getHalfExtentsWithMargin();
+    const double r = h.x();
+    if (!clip_slab(o[2], d[2], h.z(), lo, hi)) return -1.0;
+    if (!clip_quadric(d[0] * d[0] + d[1] * d[1], o[0] * d[0] + o[1] * d[1],
+                      o[0] * o[0] + o[1] * o[1] - r * r, lo, hi)) {
+      return -1.0;
+    }
+  } else {
+    const double r = static_cast<const btSphereShape*>(shape)->getRadius();
+    if (!clip_quadric(d[0] * d[0] + d[1] * d[1] + d[2] * d[2],
+                      o[0] * d[0] + o[1] * d[1] + o[2] * d[2],
+                      o[0] * o[0] + o[1] * o[1] + o[2] * o[2] - r * r, lo, hi)) {
+      return -1.0;
+    }
+  }
+  return entry(lo, hi, t_max);
+}
+
+// Visits the broadphase candidates of one ray and keeps the nearest hit:
+// exact routines for primitives, Bullet's own ray test for the rest (meshes
+// use Bullet's exact triangle test; planes and hulls its GJK cast).
+struct NearestHit : public btBroadphaseRayCallback {
+  btVector3 from, to, dir;
+  double length;
+  double best;
+
+  NearestHit(const btVector3& f, const btVector3& t) : from(f), to(t) {
+    const btVector3 delta = to - from;
+    length = delta.length();
+    dir = delta / btScalar(length);
+    for (int i = 0; i < 3; ++i) {
+      m_rayDirectionInverse[i] = dir[i] == btScalar(0) ? btScalar(BT_LARGE_FLOAT) : btScalar(1) / dir[i];
+      m_signs[i] = m_rayDirectionInverse[i] < 0.0;
+    }
+    m_lambda_max = btScalar(length);
+    best = std::numeric_limits<double>::infinity();
+  }
+
+  bool process(const btBroadphaseProxy* proxy) override {
+    const auto* obj = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+    double t = exact_ray(obj, from, dir, length);
+    if (std::isnan(t)) {
+      btCollisionWorld::ClosestRayResultCallback cb(from, to);
+      cb.m_flags |= btTriangleRaycastCallback::kF_UseGjkConvexCastRaytest;
+      btTransform a, b;
+      a.setIdentity();
+      b.setIdentity();
+      a.setOrigin(from);
+      b.setOrigin(to);
+      btCollisionWorld::rayTestSingle(a, b, const_cast<btCollisionObject*>(obj),
+                                      obj->getCollisionShape(), obj->getWorldTransform(), cb);
+      t = cb.hasHit() ? double(cb.m_closestHitFraction) * length : -1.0;
+    }
+    if (t >= 0.0 && t < best) best = t;
+    return true;
+  }
+};
+
+
 }  // namespace
 
 class World::Impl {
@@ -303,9 +421,9 @@ void World::cast_rays(rust::Slice<const double> origin, rust::Slice<const double
       continue;
     }
     const btVector3 to = from + d.normalized() * btScalar(max_dist);
-    btCollisionWorld::ClosestRayResultCallback cb(from, to);
-    impl_->world.rayTest(from, to, cb);
-    out[i] = cb.hasHit() ? double(cb.m_closestHitFraction) * max_dist : inf;
+    NearestHit hit(from, to);
+    impl_->broadphase.rayTest(from, to, hit);
+    out[i] = hit.best <= max_dist ? hit.best : inf;
   }
 }
 

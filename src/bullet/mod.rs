@@ -207,18 +207,19 @@ impl BulletWorld {
         self.len() == 0
     }
 
-    /// Replaces the robot's shape by these parts (poses in the robot frame).
-    /// On error the robot is left without a shape.
-    pub fn set_robot_shape(&mut self, parts: &[(Primitive, Pose)]) -> Result<(), BulletError> {
+    /// Removes every part of the robot shape (the robot then touches nothing).
+    pub fn clear_robot_shape(&mut self) {
         self.inner.pin_mut().clear_robot();
-        for (shape, pose) in parts {
-            let (d, v, i) = shape.desc(pose);
-            if let Err(e) = self.inner.pin_mut().add_robot_part(&d, v, i) {
-                self.inner.pin_mut().clear_robot();
-                return Err(rejected("add_robot_part")(e));
-            }
-        }
-        Ok(())
+    }
+
+    /// Adds a part to the robot's compound shape, `pose` in the robot frame.
+    /// A plane cannot be a robot part; a mesh becomes its convex hull.
+    pub fn add_robot_part(&mut self, shape: &Primitive, pose: &Pose) -> Result<(), BulletError> {
+        let (d, v, i) = shape.desc(pose);
+        self.inner
+            .pin_mut()
+            .add_robot_part(&d, v, i)
+            .map_err(rejected("add_robot_part"))
     }
 
     /// Places the robot shape (world frame).
@@ -323,14 +324,11 @@ mod tests {
                 &at(1.0, 0.0, 0.25),
             )
             .unwrap();
-        w.set_robot_shape(&[(
-            Primitive::Cylinder {
-                radius: 0.1,
-                half_length: 0.1,
-            },
-            at(0.0, 0.0, 0.1),
-        )])
-        .unwrap();
+        let robot = Primitive::Cylinder {
+            radius: 0.1,
+            half_length: 0.1,
+        };
+        w.add_robot_part(&robot, &at(0.0, 0.0, 0.1)).unwrap();
         let mut contacts = Vec::new();
         w.set_robot_pose(&at(0.0, 0.0, 0.0)).unwrap();
         w.robot_contacts(&mut contacts);
@@ -368,14 +366,10 @@ mod tests {
             indices: vec![0, 1, 7],
         };
         assert!(w.add_static(&bad_mesh, &Pose::IDENTITY).is_err());
-        assert!(w
-            .set_robot_shape(&[(
-                Primitive::Plane {
-                    normal: [0.0, 0.0, 1.0]
-                },
-                Pose::IDENTITY
-            )])
-            .is_err());
+        let plane = Primitive::Plane {
+            normal: [0.0, 0.0, 1.0],
+        };
+        assert!(w.add_robot_part(&plane, &Pose::IDENTITY).is_err());
         assert!(w.set_robot_pose(&at(f64::NAN, 0.0, 0.0)).is_err());
         let mut out = [0.0; 2];
         assert!(w

@@ -1,0 +1,316 @@
+//! Hand-built robots and scenes for tests and benchmarks, so that the
+//! simulator can be exercised without description files.
+//!
+//! [`burger_robot`] is TurtleBot3-Burger-sized: footprint radius 0.105 m,
+//! wheel separation 0.160 m, wheel diameter 0.066 m, a 180-degree laser with
+//! 61 samples over 0.12..3.5 m at 5 Hz, 0.17 m above the ground on
+//! `base_scan`. Limits and noise follow TurtleBot3's Gazebo model
+//! (`turtlebot3_burger.gazebo.xacro`: wheelAcceleration 1, wheelTorque 10,
+//! laser noise stddev 0.01 m).
+
+use crate::model::{
+    DiffDrive, Joint, JointKind, Laser, Link, OdometrySource, PlacedShape, Robot, Shape, World,
+    WorldModel,
+};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::PathBuf;
+
+fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+    Isometry3::translation(x, y, z)
+}
+
+fn placed(name: &str, pose: Isometry3<f64>, shape: Shape) -> PlacedShape {
+    PlacedShape {
+        name: name.into(),
+        pose,
+        shape,
+    }
+}
+
+fn link(name: &str, mass: f64, collisions: Vec<PlacedShape>) -> Link {
+    Link {
+        name: name.into(),
+        visuals: collisions.clone(),
+        collisions,
+        mass,
+    }
+}
+
+fn joint(name: &str, parent: &str, child: &str, origin: Isometry3<f64>, kind: JointKind) -> Joint {
+    Joint {
+        name: name.into(),
+        kind,
+        parent: parent.into(),
+        child: child.into(),
+        origin,
+        axis: Vector3::z(),
+    }
+}
+
+/// A TurtleBot3-Burger-sized differential-drive robot with a laser on top.
+///
+/// Collision: a base cylinder (radius 0.105 m, z 0.010..0.150), two wheels
+/// (radius 0.033 m, 0.018 m wide, axles at y = +-0.08, z = 0.033) and the
+/// laser housing (radius 0.035 m, z 0.150..0.190). Root link
+/// `base_footprint` lies on the ground.
+pub fn burger_robot() -> Robot {
+    let wheel = |name: &str| {
+        link(
+            name,
+            0.03,
+            vec![placed(
+                name,
+                Isometry3::identity(),
+                Shape::Cylinder {
+                    radius: 0.033,
+                    length: 0.018,
+                },
+            )],
+        )
+    };
+    // Wheel joints turn the wheel's z axis (the cylinder axis) onto the
+    // robot's y axis, as TurtleBot3's URDF does with rpy = (-pi/2, 0, 0).
+    // Axles are 0.033 m above the ground, 0.023 m above base_link.
+    let wheel_origin = |y: f64| {
+        Isometry3::from_parts(
+            Translation3::new(0.0, y, 0.023),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -FRAC_PI_2),
+        )
+    };
+    let links = vec![
+        link("base_footprint", 0.0, vec![]),
+        link(
+            "base_link",
+            0.9,
+            vec![placed(
+                "base",
+                at(0.0, 0.0, 0.07),
+                Shape::Cylinder {
+                    radius: 0.105,
+                    length: 0.14,
+                },
+            )],
+        ),
+        wheel("wheel_left_link"),
+        wheel("wheel_right_link"),
+        link(
+            "base_scan",
+            0.1,
+            vec![placed(
+                "lds",
+                at(0.0, 0.0, 0.0),
+                Shape::Cylinder {
+                    radius: 0.035,
+                    length: 0.04,
+                },
+            )],
+        ),
+    ];
+    let joints = vec![
+        joint(
+            "base_joint",
+            "base_footprint",
+            "base_link",
+            at(0.0, 0.0, 0.010),
+            JointKind::Fixed,
+        ),
+        joint(
+            "wheel_left_joint",
+            "base_link",
+            "wheel_left_link",
+            wheel_origin(0.08),
+            JointKind::Continuous,
+        ),
+        joint(
+            "wheel_right_joint",
+            "base_link",
+            "wheel_right_link",
+            wheel_origin(-0.08),
+            JointKind::Continuous,
+        ),
+        joint(
+            "scan_joint",
+            "base_link",
+            "base_scan",
+            at(0.0, 0.0, 0.160),
+            JointKind::Fixed,
+        ),
+    ];
+    Robot {
+        name: "burger".into(),
+        root_link: "base_footprint".into(),
+        links,
+        joints,
+        diff_drive: DiffDrive {
+            left_joint: "wheel_left_joint".into(),
+            right_joint: "wheel_right_joint".into(),
+            wheel_separation: 0.160,
+            wheel_diameter: 0.066,
+            wheel_acceleration: 1.0,
+            wheel_torque: 10.0,
+            command_topic: "cmd_vel".into(),
+            odometry_topic: "odom".into(),
+            odometry_frame: "odom".into(),
+            robot_base_frame: "base_footprint".into(),
+            update_rate: 30.0,
+            odometry_source: OdometrySource::World,
+            publish_odom_tf: true,
+            publish_wheel_tf: false,
+            publish_wheel_joint_state: true,
+        },
+        laser: Some(Laser {
+            link: "base_scan".into(),
+            pose: Isometry3::identity(),
+            update_rate: 5.0,
+            samples: 61,
+            min_angle: -FRAC_PI_2,
+            max_angle: FRAC_PI_2,
+            range_min: 0.12,
+            range_max: 3.5,
+            range_resolution: 0.015,
+            noise_mean: 0.0,
+            noise_stddev: 0.01,
+            topic: "scan".into(),
+            frame: "base_scan".into(),
+        }),
+        source: PathBuf::from("<fixtures::burger_robot>"),
+        urdf_xml: String::new(),
+    }
+}
+
+/// A static model with one collision shape at `pose` (model frame = shape
+/// frame).
+pub fn single_shape_model(name: &str, pose: Isometry3<f64>, shape: Shape) -> WorldModel {
+    let collisions = vec![placed(name, Isometry3::identity(), shape)];
+    WorldModel {
+        name: name.into(),
+        pose,
+        is_static: true,
+        visuals: collisions.clone(),
+        collisions,
+        color: Some([0.5, 0.5, 0.5, 1.0]),
+    }
+}
+
+/// A vertical cylinder standing on the ground at (x, y).
+pub fn cylinder(name: &str, x: f64, y: f64, radius: f64, height: f64) -> WorldModel {
+    single_shape_model(
+        name,
+        at(x, y, height / 2.0),
+        Shape::Cylinder {
+            radius,
+            length: height,
+        },
+    )
+}
+
+/// A box standing on the ground, centred at (x, y), turned by `yaw` (rad).
+pub fn block(name: &str, x: f64, y: f64, yaw: f64, size: [f64; 3]) -> WorldModel {
+    let pose = Isometry3::from_parts(
+        Translation3::new(x, y, size[2] / 2.0),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
+    );
+    single_shape_model(
+        name,
+        pose,
+        Shape::Box {
+            size: Vector3::from(size),
+        },
+    )
+}
+
+/// Gazebo's `model://ground_plane`: an infinite plane at z = 0.
+pub fn ground_plane() -> WorldModel {
+    single_shape_model(
+        "ground_plane",
+        Isometry3::identity(),
+        Shape::Plane {
+            normal: Vector3::z(),
+        },
+    )
+}
+
+/// A world made of these models.
+pub fn world(name: &str, models: Vec<WorldModel>) -> World {
+    World {
+        name: name.into(),
+        models,
+        source: PathBuf::from(format!("<fixtures::{name}>")),
+    }
+}
+
+/// Four 0.1 m thick, 0.5 m high walls enclosing a `size` x `size` square
+/// centred on the origin, and a ground plane.
+fn arena(size: f64) -> Vec<WorldModel> {
+    let h = size / 2.0;
+    vec![
+        ground_plane(),
+        block("wall_north", 0.0, h, 0.0, [size + 0.1, 0.1, 0.5]),
+        block("wall_south", 0.0, -h, 0.0, [size + 0.1, 0.1, 0.5]),
+        block("wall_east", h, 0.0, FRAC_PI_2, [size + 0.1, 0.1, 0.5]),
+        block("wall_west", -h, 0.0, FRAC_PI_2, [size + 0.1, 0.1, 0.5]),
+    ]
+}
+
+/// A U-shaped obstacle (three boxes) opening towards `-x` in its own frame,
+/// placed at (x, y) and turned by `yaw`.
+fn u_shape(prefix: &str, x: f64, y: f64, yaw: f64, width: f64, depth: f64) -> Vec<WorldModel> {
+    let (c, s) = (yaw.cos(), yaw.sin());
+    let place = |lx: f64, ly: f64| (x + c * lx - s * ly, y + s * lx + c * ly);
+    let (bx, by) = place(depth / 2.0, 0.0);
+    let (lx, ly) = place(0.0, width / 2.0);
+    let (rx, ry) = place(0.0, -width / 2.0);
+    vec![
+        block(
+            &format!("{prefix}_base"),
+            bx,
+            by,
+            yaw + FRAC_PI_2,
+            [width + 0.1, 0.1, 0.5],
+        ),
+        block(&format!("{prefix}_left"), lx, ly, yaw, [depth, 0.1, 0.5]),
+        block(&format!("{prefix}_right"), rx, ry, yaw, [depth, 0.1, 0.5]),
+    ]
+}
+
+/// Stand-ins for the paper's worlds (DESIGN.md section 4: sizes, and an
+/// obstacle on the straight line from start to goal), for benchmarking before
+/// the SDF files exist: `discrete`, `u_shape`, `mixed1`, `mixed2`.
+pub fn paper_scenes() -> Vec<World> {
+    let mut discrete = arena(7.0);
+    for (i, (x, y)) in [
+        (-1.5, -1.5),
+        (0.0, 0.0),
+        (1.0, 1.0),
+        (-1.0, 1.5),
+        (1.5, -1.0),
+        (0.5, -2.0),
+        (-2.0, 0.5),
+    ]
+    .iter()
+    .enumerate()
+    {
+        discrete.push(cylinder(&format!("cylinder_{i}"), *x, *y, 0.25, 0.5));
+    }
+    let mut u = arena(5.0);
+    u.extend(u_shape("u", 0.0, 0.3, 0.0, 1.6, 1.0));
+    let mixed = |flip: f64| {
+        let mut m = arena(6.0);
+        m.extend(u_shape("u", 0.5, 0.0, flip * PI / 4.0, 1.4, 0.9));
+        m.push(block("wall_inner", -1.0, -0.5 * flip, 0.0, [2.0, 0.1, 0.5]));
+        for (i, (x, y)) in [(1.5, 1.5 * flip), (-1.5, 1.0 * flip), (1.8, -1.2 * flip)]
+            .iter()
+            .enumerate()
+        {
+            m.push(cylinder(&format!("cylinder_{i}"), *x, *y, 0.2, 0.5));
+        }
+        m
+    };
+    vec![
+        world("discrete", discrete),
+        world("u_shape", u),
+        world("mixed1", mixed(1.0)),
+        world("mixed2", mixed(-1.0)),
+    ]
+}

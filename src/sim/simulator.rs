@@ -1,0 +1,1317 @@
+//! The simulator: a URDF robot driven by the diff-drive model through a
+//! Bullet world of static obstacles, with a laser, odometry and a clock.
+//!
+//! The robot is kinematic: each physics substep ramps the wheel speeds
+//! towards the command (acceleration and torque limits), moves the robot
+//! exactly along the resulting arc, then tests its collision shape against
+//! the world. On a new contact the robot goes back to its last free pose and
+//! its wheels stop; the contact is recorded. Obstacles never move unless told
+//! to, whether or not their SDF marks them static (the robot cannot push
+//! them). A Gazebo-like dynamic body would add mass, friction and solver
+//! tuning without changing what the learner sees (it stops at the first
+//! contact), and would be much slower.
+
+use super::config::SimConfig;
+use super::convert::{
+    collisions_in_root, iso_to_pose2, laser_in_root, pose2_is_finite, pose2_to_iso, to_pose,
+    to_primitive,
+};
+use super::diff_drive::{integrate_arc, ramp, wrap_angle, DriveParams, LEFT, RIGHT};
+use super::laser::{LaserModel, Scan};
+use super::SimError;
+use crate::bullet::{self, BulletWorld, ObjectHandle};
+use crate::model::{OdometrySource, Pose2, Robot, Shape, World, WorldModel};
+use nalgebra::{Isometry3, Point3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+/// What [`Simulator::set_command`] did with a command.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CommandStatus {
+    /// Used as given.
+    Accepted,
+    /// Beyond `max_linear`/`max_angular`; these clamped values are used.
+    Clamped { linear: f64, angular: f64 },
+    /// A component was not finite; the previous command stays in force.
+    Ignored,
+}
+
+/// Odometry as the diff-drive plugin reports it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Odometry {
+    /// Pose of the robot's root link in the odometry frame. With the `world`
+    /// source that frame is the world; with `encoder` it coincides with the
+    /// world at start and after a reset (the spawn pose), then drifts.
+    pub pose: Pose2,
+    /// Body-frame linear speed (m/s).
+    pub linear: f64,
+    /// Angular speed (rad/s).
+    pub angular: f64,
+    pub source: OdometrySource,
+    /// Simulated time of the sample (s).
+    pub time: f64,
+}
+
+/// A contact between the robot and a world model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    /// Name of the model touched.
+    pub model: String,
+    /// Name of its collision shape (may be empty).
+    pub collision: String,
+    /// Contact point on the model, world frame (m).
+    pub point: Point3<f64>,
+    /// Penetration depth (m).
+    pub depth: f64,
+}
+
+#[derive(Debug, Clone)]
+struct ShapePart {
+    handle: ObjectHandle,
+    collision: String,
+    /// Shape pose in the model frame.
+    local: Isometry3<f64>,
+}
+
+#[derive(Debug, Clone)]
+struct ModelEntry {
+    /// The description, with `pose` kept current.
+    desc: WorldModel,
+    /// Pose to return to on reset (as loaded or spawned).
+    initial_pose: Isometry3<f64>,
+    parts: Vec<ShapePart>,
+}
+
+/// The deterministic simulator; see the module docs.
+#[derive(Debug)]
+pub struct Simulator {
+    robot: Robot,
+    cfg: SimConfig,
+    bullet: BulletWorld,
+    models: Vec<ModelEntry>,
+    drive: DriveParams,
+    laser: Option<LaserModel>,
+    laser_rng: ChaCha8Rng,
+    odom_rng: ChaCha8Rng,
+
+    time_ns: u64,
+    pose: Pose2,
+    command: (f64, f64),
+    /// Current rim speeds (m/s), left and right.
+    rim: [f64; 2],
+    /// Wheel joint angles (rad), left and right.
+    wheel_angle: [f64; 2],
+    encoder_pose: Pose2,
+    /// Deepest penetration at the current pose (m); 0 when free.
+    penetration: f64,
+    contacts: Vec<Contact>,
+    odom: Odometry,
+
+    contact_buf: Vec<bullet::Contact>,
+    ray_dirs: Vec<f64>,
+    ray_hits: Vec<f64>,
+}
+
+fn check(field: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<(), SimError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(SimError::InvalidConfig {
+            field,
+            value,
+            reason,
+        })
+    }
+}
+
+fn invalid_robot(robot: &Robot, field: &str, value: impl ToString, reason: &str) -> SimError {
+    SimError::InvalidRobot {
+        robot: robot.name.clone(),
+        field: field.into(),
+        value: value.to_string(),
+        reason: reason.into(),
+    }
+}
+
+fn validate_config(cfg: &SimConfig) -> Result<(), SimError> {
+    let r = cfg.physics_rate_hz;
+    check(
+        "physics_rate_hz",
+        r,
+        r.is_finite() && r > 0.0,
+        "must be finite and > 0",
+    )?;
+    check(
+        "max_linear",
+        cfg.max_linear,
+        cfg.max_linear.is_finite() && cfg.max_linear >= 0.0,
+        "must be finite and >= 0",
+    )?;
+    check(
+        "max_angular",
+        cfg.max_angular,
+        cfg.max_angular.is_finite() && cfg.max_angular >= 0.0,
+        "must be finite and >= 0",
+    )?;
+    let g = cfg.ground_clearance;
+    check(
+        "ground_clearance",
+        g,
+        g.is_finite() && g >= 0.0,
+        "must be finite and >= 0",
+    )?;
+    for (field, v) in cfg.odom_noise.fields() {
+        check(
+            field,
+            v,
+            v.is_finite() && v >= 0.0,
+            "must be finite and >= 0",
+        )?;
+    }
+    for (field, v) in [
+        ("spawn.x", cfg.spawn.x),
+        ("spawn.y", cfg.spawn.y),
+        ("spawn.yaw", cfg.spawn.yaw),
+    ] {
+        check(field, v, v.is_finite(), "must be finite")?;
+    }
+    Ok(())
+}
+
+fn validate_robot(robot: &Robot) -> Result<(), SimError> {
+    let d = &robot.diff_drive;
+    for (field, v) in [
+        ("wheelSeparation", d.wheel_separation),
+        ("wheelDiameter", d.wheel_diameter),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(invalid_robot(robot, field, v, "must be finite and > 0"));
+        }
+    }
+    for (field, v) in [
+        ("wheelAcceleration", d.wheel_acceleration),
+        ("wheelTorque", d.wheel_torque),
+    ] {
+        if v.is_nan() {
+            return Err(invalid_robot(robot, field, v, "must be a number"));
+        }
+    }
+    if let Some(l) = &robot.laser {
+        if l.samples == 0 {
+            return Err(invalid_robot(
+                robot,
+                "laser samples",
+                l.samples,
+                "must be >= 1",
+            ));
+        }
+        if !(l.min_angle.is_finite() && l.max_angle.is_finite() && l.min_angle <= l.max_angle) {
+            return Err(invalid_robot(
+                robot,
+                "laser min_angle/max_angle",
+                format!("{}/{}", l.min_angle, l.max_angle),
+                "must be finite with min <= max",
+            ));
+        }
+        if !(l.range_min.is_finite()
+            && l.range_max.is_finite()
+            && 0.0 <= l.range_min
+            && l.range_min < l.range_max)
+        {
+            return Err(invalid_robot(
+                robot,
+                "laser range min/max",
+                format!("{}/{}", l.range_min, l.range_max),
+                "must be finite with 0 <= min < max",
+            ));
+        }
+        if !(l.noise_mean.is_finite() && l.noise_stddev.is_finite() && l.noise_stddev >= 0.0) {
+            return Err(invalid_robot(
+                robot,
+                "laser noise mean/stddev",
+                format!("{}/{}", l.noise_mean, l.noise_stddev),
+                "must be finite with stddev >= 0",
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl Simulator {
+    /// Builds the simulator: the robot at `cfg.spawn`, every model of `world`
+    /// as a static obstacle, time 0.
+    pub fn new(robot: &Robot, world: &World, cfg: SimConfig) -> Result<Self, SimError> {
+        validate_config(&cfg)?;
+        validate_robot(robot)?;
+        let dd = &robot.diff_drive;
+        let mass: f64 = robot
+            .links
+            .iter()
+            .map(|l| l.mass)
+            .filter(|m| m.is_finite() && *m > 0.0)
+            .sum();
+        let drive = DriveParams::new(
+            dd.wheel_separation,
+            dd.wheel_diameter,
+            dd.wheel_acceleration,
+            dd.wheel_torque,
+            mass,
+        );
+        let laser = match (&robot.laser, laser_in_root(robot)?) {
+            (Some(l), Some(p)) => Some(LaserModel::new(l, p)),
+            _ => None,
+        };
+
+        let mut bullet = BulletWorld::new()?;
+        let parts = collisions_in_root(robot);
+        if parts.is_empty() {
+            log::warn!(
+                "robot '{}' has no collision shapes: it will never touch anything",
+                robot.name
+            );
+        }
+        for part in &parts {
+            if matches!(part.shape, Shape::Plane { .. }) {
+                log::warn!(
+                    "robot '{}': plane collision '{}' skipped (a robot part must be finite)",
+                    robot.name,
+                    part.name
+                );
+                continue;
+            }
+            bullet
+                .add_robot_part(&to_primitive(&part.shape), &to_pose(&part.pose))
+                .map_err(|source| SimError::Shape {
+                    model: robot.name.clone(),
+                    collision: part.name.clone(),
+                    source,
+                })?;
+        }
+
+        let mut laser_rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+        laser_rng.set_stream(0);
+        let mut odom_rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+        odom_rng.set_stream(1);
+        let n_rays = laser.as_ref().map_or(0, |l| l.local_dirs.len());
+        let spawn = Pose2::new(cfg.spawn.x, cfg.spawn.y, wrap_angle(cfg.spawn.yaw));
+        let mut sim = Self {
+            robot: robot.clone(),
+            cfg,
+            bullet,
+            models: Vec::new(),
+            drive,
+            laser,
+            laser_rng,
+            odom_rng,
+            time_ns: 0,
+            pose: spawn,
+            command: (0.0, 0.0),
+            rim: [0.0; 2],
+            wheel_angle: [0.0; 2],
+            encoder_pose: spawn,
+            penetration: 0.0,
+            contacts: Vec::new(),
+            odom: Odometry {
+                pose: spawn,
+                linear: 0.0,
+                angular: 0.0,
+                source: dd.odometry_source,
+                time: 0.0,
+            },
+            contact_buf: Vec::new(),
+            ray_dirs: Vec::with_capacity(3 * n_rays),
+            ray_hits: vec![0.0; n_rays],
+        };
+        for m in &world.models {
+            sim.add_model(m)?;
+        }
+        sim.reset();
+        Ok(sim)
+    }
+
+    /// Sets the body twist command: `linear` (m/s), `angular` (rad/s).
+    /// Values beyond the configured limits are clamped; a non-finite
+    /// component makes the whole command ignored.
+    pub fn set_command(&mut self, linear: f64, angular: f64) -> CommandStatus {
+        if !(linear.is_finite() && angular.is_finite()) {
+            return CommandStatus::Ignored;
+        }
+        let l = linear.clamp(-self.cfg.max_linear, self.cfg.max_linear);
+        let a = angular.clamp(-self.cfg.max_angular, self.cfg.max_angular);
+        self.command = (l, a);
+        if l != linear || a != angular {
+            CommandStatus::Clamped {
+                linear: l,
+                angular: a,
+            }
+        } else {
+            CommandStatus::Accepted
+        }
+    }
+
+    /// The command in force (clamped), linear m/s and angular rad/s.
+    pub fn command(&self) -> (f64, f64) {
+        self.command
+    }
+
+    /// Advances simulated time by `dt` seconds in equal substeps no longer
+    /// than `1 / physics_rate_hz`. `contacts()` afterwards lists what the
+    /// robot touched during this call. A non-finite or non-positive `dt` does
+    /// nothing.
+    pub fn step(&mut self, dt: f64) {
+        if !(dt.is_finite() && dt > 0.0) {
+            return;
+        }
+        let exact = dt * self.cfg.physics_rate_hz;
+        // 0.2 s at 100 Hz is 20.000000000000004 in floating point: that is 20
+        // substeps, not 21.
+        let n = if (exact - exact.round()).abs() < 1e-6 {
+            exact.round()
+        } else {
+            exact.ceil()
+        }
+        .max(1.0);
+        let h = dt / n;
+        self.contacts.clear();
+        for _ in 0..n as u64 {
+            self.substep(h);
+        }
+        self.time_ns = self.time_ns.saturating_add((dt * 1e9).round() as u64);
+        self.refresh_odometry();
+    }
+
+    /// Number of physics substeps that `step(dt)` takes.
+    pub fn substeps_for(&self, dt: f64) -> u64 {
+        let exact = dt * self.cfg.physics_rate_hz;
+        if !(exact.is_finite() && exact > 0.0) {
+            return 0;
+        }
+        (if (exact - exact.round()).abs() < 1e-6 {
+            exact.round()
+        } else {
+            exact.ceil()
+        })
+        .max(1.0) as u64
+    }
+
+    fn substep(&mut self, h: f64) {
+        let target = self.drive.wheel_speeds(self.command.0, self.command.1);
+        self.rim = ramp(self.rim, target, self.drive.max_rim_acceleration, h);
+        let (v, w) = self.drive.twist(self.rim);
+        let next = integrate_arc(self.pose, v, w, h);
+        let depth = self.contacts_at(next);
+        if depth > 0.0 && !(self.penetration > 0.0 && depth <= self.penetration) {
+            // A new (or deeper) overlap: stay at the last free pose and stop.
+            // A robot that already overlaps (placed there) may move as long as
+            // it does not dig in deeper, so it can back out.
+            self.rim = [0.0; 2];
+            return;
+        }
+        self.pose = next;
+        self.penetration = depth;
+        let slip = self.cfg.odom_noise.wheel_slip_stddev;
+        let mut travel = [0.0; 2];
+        for i in [LEFT, RIGHT] {
+            travel[i] = self.rim[i] * h;
+            self.wheel_angle[i] += travel[i] / self.drive.wheel_radius;
+        }
+        if self.robot.diff_drive.odometry_source == OdometrySource::Encoder {
+            for t in &mut travel {
+                let z: f64 = self.odom_rng.sample(StandardNormal);
+                *t *= 1.0 + slip * z;
+            }
+            let (ev, ew) = self.drive.twist([travel[LEFT] / h, travel[RIGHT] / h]);
+            self.encoder_pose = integrate_arc(self.encoder_pose, ev, ew, h);
+        }
+    }
+
+    /// Places the robot's collision shape at `pose`, records its contacts in
+    /// `self.contacts` (one per model, the deepest) and returns the deepest
+    /// penetration (0 when free).
+    fn contacts_at(&mut self, pose: Pose2) -> f64 {
+        let lifted = to_pose(&pose2_to_iso(pose, self.cfg.ground_clearance));
+        if let Err(e) = self.bullet.set_robot_pose(&lifted) {
+            // Poses are kept finite, so this is a bug, not bad input.
+            log::error!("cannot place the robot at {pose:?}: {e}");
+            return 0.0;
+        }
+        self.bullet.robot_contacts(&mut self.contact_buf);
+        let mut deepest = 0.0f64;
+        for c in &self.contact_buf {
+            deepest = deepest.max(c.depth);
+            let Some((model, part)) = self.models.iter().find_map(|m| {
+                m.parts
+                    .iter()
+                    .find(|p| p.handle == c.object)
+                    .map(|p| (&m.desc.name, p))
+            }) else {
+                continue;
+            };
+            let point = Point3::new(c.point[0], c.point[1], c.point[2]);
+            match self.contacts.iter_mut().find(|k| &k.model == model) {
+                Some(k) if k.depth >= c.depth => {}
+                Some(k) => {
+                    k.collision.clone_from(&part.collision);
+                    k.point = point;
+                    k.depth = c.depth;
+                }
+                None => self.contacts.push(Contact {
+                    model: model.clone(),
+                    collision: part.collision.clone(),
+                    point,
+                    depth: c.depth,
+                }),
+            }
+        }
+        deepest
+    }
+
+    fn refresh_odometry(&mut self) {
+        let n = self.cfg.odom_noise;
+        let (v, w) = self.drive.twist(self.rim);
+        let mut gauss = |s: f64| -> f64 {
+            let z: f64 = self.odom_rng.sample(StandardNormal);
+            s * z
+        };
+        let source = self.robot.diff_drive.odometry_source;
+        let pose = match source {
+            OdometrySource::World => Pose2::new(
+                self.pose.x + gauss(n.position_stddev),
+                self.pose.y + gauss(n.position_stddev),
+                wrap_angle(self.pose.yaw + gauss(n.yaw_stddev)),
+            ),
+            OdometrySource::Encoder => self.encoder_pose,
+        };
+        self.odom = Odometry {
+            pose,
+            linear: v + gauss(n.linear_stddev),
+            angular: w + gauss(n.angular_stddev),
+            source,
+            time: self.time(),
+        };
+    }
+
+    /// Simulated seconds since start or the last `reset`.
+    pub fn time(&self) -> f64 {
+        self.time_ns as f64 * 1e-9
+    }
+
+    /// Simulated nanoseconds since start or the last `reset` (exact).
+    pub fn time_nanos(&self) -> u64 {
+        self.time_ns
+    }
+
+    /// Pose of the robot's root link (`base_footprint`) in the world.
+    pub fn robot_pose(&self) -> Pose2 {
+        self.pose
+    }
+
+    /// Body-frame linear (m/s) and angular (rad/s) speed.
+    pub fn robot_twist(&self) -> (f64, f64) {
+        self.drive.twist(self.rim)
+    }
+
+    /// Wheel joints (position rad, velocity rad/s), left then right.
+    pub fn wheel_states(&self) -> [(f64, f64); 2] {
+        let r = self.drive.wheel_radius;
+        [
+            (self.wheel_angle[LEFT], self.rim[LEFT] / r),
+            (self.wheel_angle[RIGHT], self.rim[RIGHT] / r),
+        ]
+    }
+
+    /// The latest odometry sample (taken at the end of each `step`, reset or
+    /// pose change), per the robot's `odometrySource`, with the configured
+    /// noise.
+    pub fn odometry(&self) -> Odometry {
+        self.odom
+    }
+
+    /// One laser scan from the current pose: one batched ray cast in the
+    /// sensor's scan plane, ranges masked as Gazebo does, noise from the
+    /// seeded laser stream when `laser_noise` is on. A robot without a laser
+    /// gets a scan with no ranges.
+    pub fn scan(&mut self) -> Scan {
+        let time = self.time();
+        let Some(laser) = &self.laser else {
+            return Scan {
+                angle_min: 0.0,
+                angle_max: 0.0,
+                angle_increment: 0.0,
+                time_increment: 0.0,
+                scan_time: 0.0,
+                range_min: 0.0,
+                range_max: 0.0,
+                ranges: Vec::new(),
+                time,
+            };
+        };
+        let sensor = pose2_to_iso(self.pose, 0.0) * laser.in_root;
+        self.ray_dirs.clear();
+        for d in &laser.local_dirs {
+            let w = sensor.rotation * d;
+            self.ray_dirs.extend_from_slice(&[w.x, w.y, w.z]);
+        }
+        let o = sensor.translation.vector;
+        if let Err(e) = self.bullet.cast_rays(
+            [o.x, o.y, o.z],
+            &self.ray_dirs,
+            laser.range_max,
+            &mut self.ray_hits,
+        ) {
+            // Inputs are validated at construction, so this is a bug.
+            log::error!("laser ray cast failed: {e}");
+            self.ray_hits.fill(f64::INFINITY);
+        }
+        let noisy = self.cfg.laser_noise && (laser.noise_stddev > 0.0 || laser.noise_mean != 0.0);
+        let mut ranges = Vec::with_capacity(self.ray_hits.len());
+        laser.fill_ranges(
+            &self.ray_hits,
+            noisy.then_some(&mut self.laser_rng),
+            &mut ranges,
+        );
+        laser.scan(ranges, time)
+    }
+
+    /// True when the robot touched something during the last `step` (or
+    /// overlaps something after a reset or pose change).
+    pub fn in_collision(&self) -> bool {
+        !self.contacts.is_empty()
+    }
+
+    /// The contacts behind [`Self::in_collision`], one per model touched.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// Gazebo's `reset_simulation`: models and robot back to their initial
+    /// poses, wheels and command zeroed, contacts cleared, time 0. The random
+    /// streams continue (call [`Self::reseed`] to restart them).
+    pub fn reset(&mut self) {
+        self.time_ns = 0;
+        self.reset_world();
+    }
+
+    /// Gazebo's `reset_world`: like [`Self::reset`] but time keeps running.
+    pub fn reset_world(&mut self) {
+        for i in 0..self.models.len() {
+            let initial = self.models[i].initial_pose;
+            self.place_model(i, initial);
+        }
+        self.command = (0.0, 0.0);
+        self.wheel_angle = [0.0; 2];
+        self.encoder_pose = self.spawn();
+        self.place_robot(self.spawn());
+    }
+
+    /// Restarts the random streams from `seed` (as a new simulator would).
+    pub fn reseed(&mut self, seed: u64) {
+        self.cfg.seed = seed;
+        self.laser_rng = ChaCha8Rng::seed_from_u64(seed);
+        self.laser_rng.set_stream(0);
+        self.odom_rng = ChaCha8Rng::seed_from_u64(seed);
+        self.odom_rng.set_stream(1);
+    }
+
+    fn spawn(&self) -> Pose2 {
+        Pose2::new(
+            self.cfg.spawn.x,
+            self.cfg.spawn.y,
+            wrap_angle(self.cfg.spawn.yaw),
+        )
+    }
+
+    /// Teleports the robot (Gazebo's `set_model_state` on the robot): wheels
+    /// stop, the command stays. Encoder odometry is not told, as in Gazebo. A
+    /// non-finite pose is ignored with a warning.
+    pub fn set_robot_pose(&mut self, pose: Pose2) {
+        if !pose2_is_finite(pose) {
+            log::warn!("ignoring non-finite robot pose {pose:?}");
+            return;
+        }
+        self.place_robot(Pose2::new(pose.x, pose.y, wrap_angle(pose.yaw)));
+    }
+
+    fn place_robot(&mut self, pose: Pose2) {
+        self.pose = pose;
+        self.rim = [0.0; 2];
+        self.contacts.clear();
+        self.penetration = self.contacts_at(pose);
+        self.refresh_odometry();
+    }
+
+    /// Adds a model (Gazebo's `spawn_sdf_model`) as a static obstacle; seen
+    /// by the next scan and contact test. Names must be unique, and differ
+    /// from the robot's.
+    pub fn add_model(&mut self, m: &WorldModel) -> Result<(), SimError> {
+        if m.name == self.robot.name || self.models.iter().any(|e| e.desc.name == m.name) {
+            return Err(SimError::DuplicateModel {
+                name: m.name.clone(),
+            });
+        }
+        if !iso_is_finite(&m.pose) {
+            return Err(SimError::NonFinitePose {
+                name: m.name.clone(),
+            });
+        }
+        let mut parts: Vec<ShapePart> = Vec::with_capacity(m.collisions.len());
+        for c in &m.collisions {
+            match self
+                .bullet
+                .add_static(&to_primitive(&c.shape), &to_pose(&(m.pose * c.pose)))
+            {
+                Ok(handle) => parts.push(ShapePart {
+                    handle,
+                    collision: c.name.clone(),
+                    local: c.pose,
+                }),
+                Err(source) => {
+                    for p in &parts {
+                        // Just added, so removal cannot fail; nothing to report if it did.
+                        let _ = self.bullet.remove(p.handle);
+                    }
+                    return Err(SimError::Shape {
+                        model: m.name.clone(),
+                        collision: c.name.clone(),
+                        source,
+                    });
+                }
+            }
+        }
+        self.models.push(ModelEntry {
+            desc: m.clone(),
+            initial_pose: m.pose,
+            parts,
+        });
+        Ok(())
+    }
+
+    /// Removes a model (Gazebo's `delete_model`).
+    pub fn remove_model(&mut self, name: &str) -> Result<(), SimError> {
+        let i = self.index_of(name)?;
+        let entry = self.models.remove(i);
+        for p in &entry.parts {
+            self.bullet.remove(p.handle)?;
+        }
+        Ok(())
+    }
+
+    /// Moves a model (Gazebo's `set_model_state`); naming the robot moves the
+    /// robot (its planar part, as [`Self::set_robot_pose`]).
+    pub fn set_model_pose(&mut self, name: &str, pose: Isometry3<f64>) -> Result<(), SimError> {
+        if !iso_is_finite(&pose) {
+            return Err(SimError::NonFinitePose { name: name.into() });
+        }
+        if name == self.robot.name {
+            self.set_robot_pose(iso_to_pose2(&pose));
+            return Ok(());
+        }
+        let i = self.index_of(name)?;
+        self.place_model(i, pose);
+        Ok(())
+    }
+
+    fn place_model(&mut self, i: usize, pose: Isometry3<f64>) {
+        let entry = &mut self.models[i];
+        entry.desc.pose = pose;
+        for p in &entry.parts {
+            if let Err(e) = self.bullet.set_pose(p.handle, &to_pose(&(pose * p.local))) {
+                // Handles are ours and poses finite, so this is a bug.
+                log::error!("cannot move model '{}': {e}", entry.desc.name);
+            }
+        }
+    }
+
+    fn index_of(&self, name: &str) -> Result<usize, SimError> {
+        self.models
+            .iter()
+            .position(|e| e.desc.name == name)
+            .ok_or_else(|| SimError::UnknownModel { name: name.into() })
+    }
+
+    /// Every world model (not the robot) with its current pose, in the order
+    /// loaded or added.
+    pub fn models(&self) -> impl Iterator<Item = (&str, Isometry3<f64>)> {
+        self.models
+            .iter()
+            .map(|e| (e.desc.name.as_str(), e.desc.pose))
+    }
+
+    /// A model's description, with its current pose.
+    pub fn model(&self, name: &str) -> Option<&WorldModel> {
+        self.models
+            .iter()
+            .find(|e| e.desc.name == name)
+            .map(|e| &e.desc)
+    }
+
+    /// The robot description the simulator was built from.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The options in force.
+    pub fn config(&self) -> &SimConfig {
+        &self.cfg
+    }
+}
+
+fn iso_is_finite(iso: &Isometry3<f64>) -> bool {
+    iso.translation.vector.iter().all(|v| v.is_finite())
+        && iso.rotation.coords.iter().all(|v| v.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{block, burger_robot, cylinder, ground_plane, world};
+    use super::*;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    fn quiet() -> SimConfig {
+        SimConfig {
+            laser_noise: false,
+            ..SimConfig::default()
+        }
+    }
+
+    fn sim_with(models: Vec<WorldModel>, cfg: SimConfig) -> Simulator {
+        let mut all = vec![ground_plane()];
+        all.extend(models);
+        Simulator::new(&burger_robot(), &world("test", all), cfg).unwrap()
+    }
+
+    /// Sensor origin and ray directions (2D, world frame) for the robot at `pose`.
+    fn rays(sim: &Simulator, pose: Pose2) -> ([f64; 2], Vec<[f64; 2]>) {
+        let laser = sim.laser.as_ref().unwrap();
+        let n = laser.local_dirs.len();
+        let origin = [pose.x, pose.y];
+        let dirs = (0..n)
+            .map(|i| {
+                let a = pose.yaw + laser.angle_min + laser.angle_increment * i as f64;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        (origin, dirs)
+    }
+
+    fn ray_circle(o: [f64; 2], u: [f64; 2], c: [f64; 2], r: f64) -> Option<f64> {
+        let d = [c[0] - o[0], c[1] - o[1]];
+        let b = d[0] * u[0] + d[1] * u[1];
+        let disc = b * b - (d[0] * d[0] + d[1] * d[1] - r * r);
+        (disc >= 0.0 && b - disc.sqrt() > 0.0).then(|| b - disc.sqrt())
+    }
+
+    /// Ray against a rectangle centred at `c`, turned by `yaw`, full sides `size`.
+    fn ray_rect(o: [f64; 2], u: [f64; 2], c: [f64; 2], yaw: f64, size: [f64; 2]) -> Option<f64> {
+        let (cs, sn) = (yaw.cos(), yaw.sin());
+        let rel = [o[0] - c[0], o[1] - c[1]];
+        let lo = [cs * rel[0] + sn * rel[1], -sn * rel[0] + cs * rel[1]];
+        let lu = [cs * u[0] + sn * u[1], -sn * u[0] + cs * u[1]];
+        let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+        for k in 0..2 {
+            let h = size[k] / 2.0;
+            if lu[k].abs() < 1e-15 {
+                if lo[k].abs() > h {
+                    return None;
+                }
+            } else {
+                let (a, b) = ((-h - lo[k]) / lu[k], (h - lo[k]) / lu[k]);
+                t0 = t0.max(a.min(b));
+                t1 = t1.min(a.max(b));
+            }
+        }
+        (t0 <= t1 && t0 > 0.0).then_some(t0)
+    }
+
+    fn assert_scan_matches(
+        sim: &mut Simulator,
+        expected: impl Fn([f64; 2], [f64; 2]) -> Option<f64>,
+    ) {
+        let pose = sim.robot_pose();
+        let (o, dirs) = rays(sim, pose);
+        let scan = sim.scan();
+        assert_eq!(scan.ranges.len(), dirs.len());
+        let mut hits = 0;
+        for (i, (u, r)) in dirs.iter().zip(&scan.ranges).enumerate() {
+            match expected(o, *u).filter(|d| *d < 3.5) {
+                Some(d) => {
+                    hits += 1;
+                    assert!(
+                        (*r as f64 - d).abs() < 1e-3,
+                        "ray {i}: scan {r}, analytic {d}"
+                    );
+                }
+                None => assert_eq!(*r, f32::INFINITY, "ray {i} should miss"),
+            }
+        }
+        assert!(
+            hits >= 3,
+            "the obstacle must cover several rays, got {hits}"
+        );
+    }
+
+    #[test]
+    fn laser_matches_analytic_cylinder() {
+        let cfg = SimConfig {
+            spawn: Pose2::new(0.3, -0.2, 0.4),
+            ..quiet()
+        };
+        let mut sim = sim_with(vec![cylinder("c", 1.5, 0.6, 0.25, 0.5)], cfg);
+        assert_scan_matches(&mut sim, |o, u| ray_circle(o, u, [1.5, 0.6], 0.25));
+    }
+
+    #[test]
+    fn laser_matches_analytic_box() {
+        let mut sim = sim_with(vec![block("b", 1.2, -0.4, 0.0, [0.4, 0.6, 0.5])], quiet());
+        assert_scan_matches(&mut sim, |o, u| {
+            ray_rect(o, u, [1.2, -0.4], 0.0, [0.4, 0.6])
+        });
+    }
+
+    #[test]
+    fn laser_matches_analytic_rotated_box() {
+        let cfg = SimConfig {
+            spawn: Pose2::new(-0.5, 0.1, -0.3),
+            ..quiet()
+        };
+        let mut sim = sim_with(vec![block("r", 0.6, 0.7, 0.6, [0.8, 0.3, 0.5])], cfg);
+        assert_scan_matches(&mut sim, |o, u| ray_rect(o, u, [0.6, 0.7], 0.6, [0.8, 0.3]));
+    }
+
+    #[test]
+    fn laser_sees_walls_of_an_arena_but_not_beyond_range() {
+        let mut sim = sim_with(vec![block("near", 1.0, 0.0, 0.0, [0.1, 4.0, 0.5])], quiet());
+        let s = sim.scan();
+        assert!((s.ranges[30] - 0.95).abs() < 1e-3, "{}", s.ranges[30]);
+        // The outermost rays run parallel to the wall and miss it.
+        assert_eq!(s.ranges[0], f32::INFINITY);
+        assert_eq!(s.ranges[60], f32::INFINITY);
+        assert_eq!(s.range_min, 0.12);
+        assert_eq!(s.range_max, 3.5);
+        assert!(
+            (s.angle_min + FRAC_PI_2 as f32).abs() < 1e-6
+                && (s.angle_max - FRAC_PI_2 as f32).abs() < 1e-6
+        );
+    }
+
+    #[test]
+    fn obstacle_inside_range_min_reads_minus_infinity() {
+        // Spawned touching a thin post 0.11 m ahead of the sensor.
+        let mut sim = sim_with(vec![cylinder("post", 0.13, 0.0, 0.02, 0.5)], quiet());
+        assert_eq!(sim.scan().ranges[30], f32::NEG_INFINITY);
+    }
+
+    #[test]
+    fn straight_drive_covers_the_distance() {
+        let mut sim = sim_with(vec![], quiet());
+        sim.set_command(0.15, 0.0);
+        for _ in 0..50 {
+            sim.step(0.2);
+        }
+        let p = sim.robot_pose();
+        let d = p.x.hypot(p.y);
+        assert!((d - 1.5).abs() < 0.015, "covered {d} m");
+        assert!(p.y.abs() < 1e-9 && p.yaw.abs() < 1e-9);
+        assert!((sim.time() - 10.0).abs() < 1e-12);
+        assert_eq!(sim.time_nanos(), 10_000_000_000);
+        let (v, w) = sim.robot_twist();
+        assert!((v - 0.15).abs() < 1e-12 && w.abs() < 1e-12);
+        // Wheels turned by distance / radius.
+        let [(ql, vl), (qr, _)] = sim.wheel_states();
+        assert!((ql - d / 0.033).abs() < 1e-6 && (qr - ql).abs() < 1e-9);
+        assert!((vl - 0.15 / 0.033).abs() < 1e-9);
+    }
+
+    #[test]
+    fn turning_gives_the_commanded_yaw_rate() {
+        for v in [0.0, 0.15] {
+            let mut sim = sim_with(vec![], quiet());
+            sim.set_command(v, 1.5);
+            sim.step(0.4); // past the acceleration ramp
+            let (lin, ang) = sim.robot_twist();
+            assert!((ang - 1.5).abs() < 1e-12 && (lin - v).abs() < 1e-12);
+            let yaw0 = sim.robot_pose().yaw;
+            for _ in 0..5 {
+                sim.step(0.2);
+            }
+            let turned = wrap_angle(sim.robot_pose().yaw - yaw0);
+            assert!((turned - 1.5).abs() < 1e-9, "turned {turned} rad in 1 s");
+        }
+    }
+
+    #[test]
+    fn acceleration_is_limited() {
+        let mut sim = sim_with(vec![], quiet());
+        sim.set_command(0.15, 0.0);
+        sim.step(0.05);
+        // wheelAcceleration 1 m/s^2: 0.05 m/s after 0.05 s.
+        assert!(
+            (sim.robot_twist().0 - 0.05).abs() < 1e-9,
+            "{:?}",
+            sim.robot_twist()
+        );
+    }
+
+    #[test]
+    fn wall_stops_the_robot_and_is_reported() {
+        let mut sim = sim_with(vec![block("wall", 1.0, 0.0, 0.0, [0.1, 2.0, 0.5])], quiet());
+        sim.set_command(0.15, 0.0);
+        for _ in 0..40 {
+            sim.step(0.2);
+        }
+        let stopped = sim.robot_pose();
+        for _ in 0..10 {
+            sim.step(0.2);
+            assert!(
+                sim.in_collision(),
+                "pushing into the wall keeps reporting it"
+            );
+        }
+        let p = sim.robot_pose();
+        // Front of the 0.105 m base at the wall face x = 0.95.
+        assert!(
+            p.x <= 0.95 - 0.105 + 1e-4 && p.x > 0.95 - 0.105 - 3e-3,
+            "x = {}",
+            p.x
+        );
+        assert!(
+            (p.x - stopped.x).abs() < 3e-3,
+            "the robot does not creep through"
+        );
+        let c = &sim.contacts()[0];
+        assert_eq!(c.model, "wall");
+        assert!(
+            (c.point.x - 0.95).abs() < 5e-3 && c.depth > 0.0 && c.depth < 5e-3,
+            "{c:?}"
+        );
+        // Backing away clears the contact.
+        sim.set_command(-0.1, 0.0);
+        sim.step(0.2);
+        sim.step(0.2);
+        assert!(!sim.in_collision());
+        assert!(sim.robot_pose().x < p.x);
+    }
+
+    #[test]
+    fn low_obstacle_is_not_seen_but_collides() {
+        let mut sim = sim_with(vec![block("curb", 0.6, 0.0, 0.0, [0.1, 1.0, 0.1])], quiet());
+        let s = sim.scan();
+        assert!(
+            s.ranges.iter().all(|r| r.is_infinite() && *r > 0.0),
+            "the 0.1 m curb is below the 0.17 m scan plane"
+        );
+        sim.set_command(0.15, 0.0);
+        for _ in 0..30 {
+            sim.step(0.2);
+        }
+        assert!(sim.in_collision());
+        assert_eq!(sim.contacts()[0].model, "curb");
+        assert!(sim.robot_pose().x < 0.55 - 0.105 + 1e-4);
+    }
+
+    #[test]
+    fn ground_plane_and_floor_slab_are_not_collisions() {
+        let slab = block("floor", 0.0, 0.0, 0.0, [5.0, 5.0, 0.0]);
+        let slab = WorldModel {
+            pose: Isometry3::translation(0.0, 0.0, -0.05),
+            ..slab
+        };
+        let mut sim = sim_with(
+            vec![WorldModel {
+                collisions: vec![crate::model::PlacedShape {
+                    name: "slab".into(),
+                    pose: Isometry3::identity(),
+                    shape: Shape::Box {
+                        size: nalgebra::Vector3::new(5.0, 5.0, 0.1),
+                    },
+                }],
+                ..slab
+            }],
+            quiet(),
+        );
+        sim.set_command(0.15, 0.5);
+        sim.step(2.0);
+        assert!(!sim.in_collision(), "{:?}", sim.contacts());
+    }
+
+    #[test]
+    fn non_finite_input_never_yields_nan() {
+        let mut sim = sim_with(
+            vec![cylinder("c", 1.0, 0.0, 0.2, 0.5)],
+            SimConfig::default(),
+        );
+        assert_eq!(sim.set_command(f64::NAN, 0.0), CommandStatus::Ignored);
+        assert_eq!(sim.set_command(0.1, f64::INFINITY), CommandStatus::Ignored);
+        assert_eq!(
+            sim.set_command(f64::NEG_INFINITY, f64::NAN),
+            CommandStatus::Ignored
+        );
+        assert_eq!(sim.command(), (0.0, 0.0));
+        assert_eq!(
+            sim.set_command(1.0, -5.0),
+            CommandStatus::Clamped {
+                linear: 0.22,
+                angular: -2.84
+            }
+        );
+        assert_eq!(sim.set_command(0.15, 1.5), CommandStatus::Accepted);
+        sim.step(f64::NAN);
+        sim.step(-1.0);
+        sim.step(f64::INFINITY);
+        assert_eq!(sim.time(), 0.0);
+        sim.set_robot_pose(Pose2::new(f64::NAN, 0.0, 0.0));
+        assert!(sim
+            .set_model_pose("c", Isometry3::translation(f64::NAN, 0.0, 0.0))
+            .is_err());
+        for _ in 0..20 {
+            sim.set_command(f64::NAN, f64::NAN);
+            sim.step(0.2);
+            let p = sim.robot_pose();
+            assert!(p.x.is_finite() && p.y.is_finite() && p.yaw.is_finite());
+            assert!(sim.scan().ranges.iter().all(|r| !r.is_nan()));
+            let o = sim.odometry();
+            assert!(o.pose.x.is_finite() && o.linear.is_finite());
+        }
+    }
+
+    #[test]
+    fn models_added_and_removed_change_the_next_scan() {
+        let mut sim = sim_with(vec![], quiet());
+        assert_eq!(sim.scan().ranges[30], f32::INFINITY);
+        sim.add_model(&cylinder("new", 1.0, 0.0, 0.25, 0.5))
+            .unwrap();
+        assert!((sim.scan().ranges[30] - 0.75).abs() < 1e-3);
+        sim.set_model_pose("new", Isometry3::translation(2.0, 0.0, 0.25))
+            .unwrap();
+        assert!((sim.scan().ranges[30] - 1.75).abs() < 1e-3);
+        assert_eq!(
+            sim.models().map(|(n, _)| n).collect::<Vec<_>>(),
+            vec!["ground_plane", "new"]
+        );
+        assert!(matches!(
+            sim.add_model(&cylinder("new", 0.0, 1.0, 0.1, 0.5)),
+            Err(SimError::DuplicateModel { .. })
+        ));
+        assert!(matches!(
+            sim.add_model(&cylinder("burger", 0.0, 1.0, 0.1, 0.5)),
+            Err(SimError::DuplicateModel { .. })
+        ));
+        sim.remove_model("new").unwrap();
+        assert_eq!(sim.scan().ranges[30], f32::INFINITY);
+        assert!(matches!(
+            sim.remove_model("new"),
+            Err(SimError::UnknownModel { .. })
+        ));
+        // A model with a broken shape is refused as a whole, naming it.
+        let mut bad = cylinder("bad", 1.0, 0.0, 0.25, 0.5);
+        bad.collisions.push(crate::model::PlacedShape {
+            name: "flat".into(),
+            pose: Isometry3::identity(),
+            shape: Shape::Sphere { radius: 0.0 },
+        });
+        match sim.add_model(&bad) {
+            Err(SimError::Shape {
+                model, collision, ..
+            }) => {
+                assert_eq!((model.as_str(), collision.as_str()), ("bad", "flat"))
+            }
+            other => panic!("expected a shape error, got {other:?}"),
+        }
+        assert_eq!(
+            sim.scan().ranges[30],
+            f32::INFINITY,
+            "nothing of the refused model remains"
+        );
+        // A spawned model is an obstacle for contacts too.
+        sim.add_model(&cylinder("late", 0.5, 0.0, 0.1, 0.5))
+            .unwrap();
+        sim.set_command(0.15, 0.0);
+        sim.step(3.0);
+        assert_eq!(sim.contacts()[0].model, "late");
+    }
+
+    fn drive_script(sim: &mut Simulator) -> (Vec<Vec<u32>>, Vec<[u64; 3]>) {
+        let actions = [-1.5, -0.75, 0.0, 0.75, 1.5];
+        let mut scans = Vec::new();
+        let mut poses = Vec::new();
+        for k in 0..120usize {
+            sim.set_command(0.15, actions[(k * 7 + k / 3) % 5]);
+            sim.step(0.2);
+            scans.push(sim.scan().ranges.iter().map(|r| r.to_bits()).collect());
+            let p = sim.odometry().pose;
+            poses.push([p.x.to_bits(), p.y.to_bits(), p.yaw.to_bits()]);
+        }
+        (scans, poses)
+    }
+
+    #[test]
+    fn same_seed_same_run_bit_for_bit() {
+        let scene = || {
+            vec![
+                block("wall", 1.2, 0.0, 0.3, [0.1, 2.0, 0.5]),
+                cylinder("c", -0.5, 0.8, 0.2, 0.5),
+                cylinder("d", 0.3, -0.9, 0.3, 0.5),
+            ]
+        };
+        let noisy = |seed| SimConfig {
+            seed,
+            odom_noise: crate::sim::OdomNoise {
+                position_stddev: 0.01,
+                yaw_stddev: 0.01,
+                ..Default::default()
+            },
+            ..SimConfig::default()
+        };
+        let a = drive_script(&mut sim_with(scene(), noisy(42)));
+        let b = drive_script(&mut sim_with(scene(), noisy(42)));
+        assert_eq!(a, b);
+        let c = drive_script(&mut sim_with(scene(), noisy(43)));
+        assert_ne!(a.0, c.0, "another seed gives other laser noise");
+        assert_ne!(a.1, c.1, "another seed gives other odometry noise");
+        // Noise is really on: scans differ from the noiseless truth.
+        let truth = drive_script(&mut sim_with(
+            scene(),
+            SimConfig {
+                laser_noise: false,
+                ..noisy(42)
+            },
+        ));
+        assert_ne!(a.0, truth.0);
+    }
+
+    #[test]
+    fn reset_returns_to_spawn_and_reset_world_keeps_time() {
+        let cfg = SimConfig {
+            spawn: Pose2::new(-1.0, 0.5, PI / 2.0),
+            ..quiet()
+        };
+        let mut sim = sim_with(vec![cylinder("c", 2.0, 2.0, 0.2, 0.5)], cfg);
+        sim.set_command(0.15, 0.5);
+        sim.step(2.0);
+        sim.set_model_pose("c", Isometry3::translation(0.0, 0.0, 5.0))
+            .unwrap();
+        sim.reset_world();
+        assert_eq!(sim.robot_pose(), Pose2::new(-1.0, 0.5, PI / 2.0));
+        assert!((sim.time() - 2.0).abs() < 1e-12);
+        assert_eq!(
+            sim.model("c").unwrap().pose,
+            Isometry3::translation(2.0, 2.0, 0.25)
+        );
+        assert_eq!(sim.robot_twist(), (0.0, 0.0));
+        assert_eq!(sim.command(), (0.0, 0.0));
+        sim.set_command(0.15, 0.0);
+        sim.step(1.0);
+        sim.reset();
+        assert_eq!(sim.time(), 0.0);
+        assert_eq!(sim.robot_pose(), Pose2::new(-1.0, 0.5, PI / 2.0));
+        assert_eq!(sim.wheel_states(), [(0.0, 0.0), (0.0, 0.0)]);
+        assert!(!sim.in_collision());
+    }
+
+    #[test]
+    fn teleported_into_an_obstacle_the_robot_can_back_out() {
+        let mut sim = sim_with(vec![block("wall", 1.0, 0.0, 0.0, [0.1, 2.0, 0.5])], quiet());
+        sim.set_robot_pose(Pose2::new(0.86, 0.0, 0.0));
+        assert!(sim.in_collision());
+        assert_eq!(sim.contacts()[0].model, "wall");
+        sim.set_command(0.15, 0.0);
+        sim.step(0.4);
+        assert!(
+            sim.robot_pose().x <= 0.86 + 1e-12,
+            "it may not dig in deeper"
+        );
+        sim.set_command(-0.15, 0.0);
+        sim.step(0.6);
+        sim.step(0.2);
+        assert!(!sim.in_collision());
+        assert!(sim.robot_pose().x < 0.845);
+    }
+
+    #[test]
+    fn encoder_odometry_integrates_wheels() {
+        let mut robot = burger_robot();
+        robot.diff_drive.odometry_source = OdometrySource::Encoder;
+        let mut sim = Simulator::new(&robot, &world("empty", vec![]), quiet()).unwrap();
+        sim.set_command(0.15, 0.75);
+        for _ in 0..20 {
+            sim.step(0.2);
+        }
+        let (o, p) = (sim.odometry(), sim.robot_pose());
+        assert_eq!(o.source, OdometrySource::Encoder);
+        assert!(
+            (o.pose.x - p.x).abs() < 1e-9 && (o.pose.y - p.y).abs() < 1e-9,
+            "noise-free encoders track truth"
+        );
+        let cfg = SimConfig {
+            odom_noise: crate::sim::OdomNoise {
+                wheel_slip_stddev: 0.05,
+                ..Default::default()
+            },
+            ..quiet()
+        };
+        let mut slipping = Simulator::new(&robot, &world("empty", vec![]), cfg).unwrap();
+        slipping.set_command(0.15, 0.75);
+        for _ in 0..20 {
+            slipping.step(0.2);
+        }
+        let drift = (slipping.odometry().pose.x - slipping.robot_pose().x)
+            .hypot(slipping.odometry().pose.y - slipping.robot_pose().y);
+        assert!(drift > 1e-4 && drift < 0.1, "slip drifts a little: {drift}");
+    }
+
+    #[test]
+    fn bad_configuration_and_robot_are_errors() {
+        let w = world("empty", vec![]);
+        let r = burger_robot();
+        let e = Simulator::new(
+            &r,
+            &w,
+            SimConfig {
+                physics_rate_hz: 0.0,
+                ..SimConfig::default()
+            },
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("physics_rate_hz"), "{e}");
+        let mut bad = r.clone();
+        bad.diff_drive.wheel_separation = f64::NAN;
+        let e = Simulator::new(&bad, &w, SimConfig::default()).unwrap_err();
+        assert!(e.to_string().contains("wheelSeparation"), "{e}");
+        let mut bad = r.clone();
+        bad.laser.as_mut().unwrap().link = "nowhere".into();
+        assert!(Simulator::new(&bad, &w, SimConfig::default())
+            .unwrap_err()
+            .to_string()
+            .contains("nowhere"));
+        let dup = world(
+            "dup",
+            vec![
+                cylinder("a", 1.0, 0.0, 0.1, 0.5),
+                cylinder("a", 2.0, 0.0, 0.1, 0.5),
+            ],
+        );
+        assert!(matches!(
+            Simulator::new(&r, &dup, SimConfig::default()),
+            Err(SimError::DuplicateModel { .. })
+        ));
+    }
+
+    #[test]
+    fn substep_count_follows_the_rate() {
+        let sim = sim_with(vec![], quiet());
+        assert_eq!(sim.substeps_for(0.2), 20);
+        assert_eq!(sim.substeps_for(0.015), 2);
+        assert_eq!(sim.substeps_for(0.0), 0);
+    }
+
+    #[test]
+    fn config_deserializes_with_defaults() {
+        let cfg: SimConfig =
+            serde_yaml_ng::from_str("seed: 7\nspawn: {x: 1.0, y: 2.0, yaw: 0.5}\n").unwrap();
+        assert_eq!(cfg.seed, 7);
+        assert_eq!(cfg.spawn, Pose2::new(1.0, 2.0, 0.5));
+        assert_eq!(cfg.physics_rate_hz, 100.0);
+        assert!(cfg.laser_noise);
+    }
+}
