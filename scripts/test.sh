@@ -1,8 +1,33 @@
 #!/usr/bin/env bash
 # Sets everything up (Debian packages, release build) and runs every test:
-# unit tests (cargo test, no ROS master) and the rostest integration tests.
-set -euo pipefail
+# the unit tests (cargo test, no ROS master needed) and the rostest
+# integration tests (each starts and stops its own master).
+set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-bash scripts/setup.sh
-cargo test --release
+bash scripts/setup.sh || { echo "test: setup failed"; exit 1; }
+
+failed=0
+echo "== cargo test (release) =="
+cargo test --release 2>&1 | tee /tmp/pro_dueling_cargo_test.log
+cargo_rc=${PIPESTATUS[0]}
+cargo_passed=$(grep -Eo '[0-9]+ passed' /tmp/pro_dueling_cargo_test.log | awk '{s+=$1} END {print s+0}')
+cargo_failed=$(grep -Eo '[0-9]+ failed' /tmp/pro_dueling_cargo_test.log | awk '{s+=$1} END {print s+0}')
+if [[ $cargo_rc -ne 0 && $cargo_failed -eq 0 ]]; then cargo_failed=1; fi
+
+ros_passed=0; ros_failed=0
+if [[ -x scripts/rostest.sh ]]; then
+  echo "== rostest =="
+  bash scripts/rostest.sh 2>&1 | tee /tmp/pro_dueling_rostest.log
+  ros_rc=${PIPESTATUS[0]}
+  ros_passed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' /tmp/pro_dueling_rostest.log | tail -1)
+  ros_failed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' /tmp/pro_dueling_rostest.log | tail -1)
+  ros_passed=${ros_passed:-0}; ros_failed=${ros_failed:-0}
+  if [[ $ros_rc -ne 0 && $ros_failed -eq 0 ]]; then ros_failed=1; fi
+fi
+
+total_passed=$((cargo_passed + ros_passed))
+total_failed=$((cargo_failed + ros_failed))
+echo "cargo: ${cargo_passed} passed, ${cargo_failed} failed; rostest: ${ros_passed} passed, ${ros_failed} failed"
+echo "tests: ${total_passed} passed, ${total_failed} failed"
+[[ $total_failed -eq 0 && $total_passed -gt 0 ]]
