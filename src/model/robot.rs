@@ -119,3 +119,69 @@ pub struct Laser {
     pub topic: String,
     pub frame: String,
 }
+
+impl Robot {
+    /// The link called `name`.
+    pub fn link(&self, name: &str) -> Option<&Link> {
+        self.links.iter().find(|l| l.name == name)
+    }
+
+    /// The joint called `name`.
+    pub fn joint(&self, name: &str) -> Option<&Joint> {
+        self.joints.iter().find(|j| j.name == name)
+    }
+
+    /// Pose of link `link` in the root link's frame with every joint at zero,
+    /// composed along the kinematic tree (root -> ... -> link). `None` for an
+    /// unknown link.
+    pub fn link_pose(&self, link: &str) -> Option<Isometry3<f64>> {
+        self.link(link)?;
+        let mut pose = Isometry3::identity();
+        let mut current = link;
+        // The loader rejects cycles; the bound keeps a hand-built robot with
+        // one from looping forever.
+        for _ in 0..=self.joints.len() {
+            if current == self.root_link {
+                return Some(pose);
+            }
+            let joint = self.joints.iter().find(|j| j.child == current)?;
+            pose = joint.origin * pose;
+            current = &joint.parent;
+        }
+        None
+    }
+
+    /// Every collision shape with its pose in the root link's frame (joints
+    /// at zero). For a TurtleBot-like robot the root is `base_footprint`, so
+    /// these are relative to the ground point under the wheel axle centre.
+    pub fn collisions_in_root(&self) -> Vec<PlacedShape> {
+        self.links
+            .iter()
+            .filter_map(|l| self.link_pose(&l.name).map(|p| (l, p)))
+            .flat_map(|(l, p)| {
+                l.collisions.iter().map(move |c| PlacedShape { name: c.name.clone(), pose: p * c.pose, shape: c.shape.clone() })
+            })
+            .collect()
+    }
+
+    /// The largest horizontal distance from the root origin's vertical axis
+    /// to any collision shape (m): the radius of the disc a planner must keep
+    /// clear. 0 for a robot without collision shapes.
+    pub fn footprint_radius(&self) -> f64 {
+        self.collisions_in_root()
+            .iter()
+            .map(|c| super::footprint::max_xy_distance(&c.shape, &c.pose))
+            .fold(0.0, f64::max)
+    }
+
+    /// Pose of the laser frame (sensor `<pose>` included) in the root frame.
+    pub fn laser_pose(&self) -> Option<Isometry3<f64>> {
+        let laser = self.laser.as_ref()?;
+        Some(self.link_pose(&laser.link)? * laser.pose)
+    }
+
+    /// Total mass of all links, in kg.
+    pub fn total_mass(&self) -> f64 {
+        self.links.iter().map(|l| l.mass).sum()
+    }
+}

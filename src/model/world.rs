@@ -4,8 +4,9 @@
 //! CONTRACT (shared by model/ and sim/): the type shapes below are agreed;
 //! fields may be added, not renamed or removed, without telling the others.
 
+use super::footprint::Footprint2d;
 use super::geometry::PlacedShape;
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Point2};
 use std::path::PathBuf;
 
 #[derive(Debug, Clone)]
@@ -29,4 +30,49 @@ pub struct WorldModel {
     pub visuals: Vec<PlacedShape>,
     /// RGBA of the first visual material, if the file gives one.
     pub color: Option<[f32; 4]>,
+}
+
+impl WorldModel {
+    /// Footprints of the collision shapes in the world's xy plane, at the
+    /// model's current `pose`; only shapes reaching into the band
+    /// [`FOOTPRINT_Z_MIN`](super::footprint::FOOTPRINT_Z_MIN)..
+    /// [`FOOTPRINT_Z_MAX`](super::footprint::FOOTPRINT_Z_MAX) (m) count, so
+    /// the ground plane and floor tiles have none.
+    pub fn footprint_2d(&self) -> Vec<Footprint2d> {
+        self.collisions
+            .iter()
+            .filter_map(|c| Footprint2d::of_shape(&c.shape, &(self.pose * c.pose)))
+            .collect()
+    }
+}
+
+impl World {
+    /// The model called `name`.
+    pub fn model(&self, name: &str) -> Option<&WorldModel> {
+        self.models.iter().find(|m| m.name == name)
+    }
+
+    /// Footprints of every model (see [`WorldModel::footprint_2d`]).
+    pub fn footprint_2d(&self) -> Vec<Footprint2d> {
+        self.models.iter().flat_map(|m| m.footprint_2d()).collect()
+    }
+
+    /// Smallest distance from `p` (world xy, m) to any footprint
+    /// (infinity in an empty world). A disc robot of radius r centred at
+    /// `p` touches an obstacle iff this is below r.
+    pub fn clearance_at(&self, p: Point2<f64>) -> f64 {
+        self.footprint_2d().iter().map(|f| f.distance_to_point(p)).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Smallest distance from the segment `a`-`b` to any footprint: a disc
+    /// of radius r sweeping the segment hits an obstacle iff this is below r.
+    pub fn clearance_along(&self, a: Point2<f64>, b: Point2<f64>) -> f64 {
+        self.footprint_2d().iter().map(|f| f.distance_to_segment(a, b)).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Axis-aligned bounds of all footprints (min, max corner), `None` for a
+    /// world without any.
+    pub fn bounds_2d(&self) -> Option<(Point2<f64>, Point2<f64>)> {
+        self.footprint_2d().iter().map(Footprint2d::bounds).reduce(|(a, b), (c, d)| (a.inf(&c), b.sup(&d)))
+    }
 }

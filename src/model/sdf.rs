@@ -1,0 +1,535 @@
+//! SDF worlds and models (a subset) -> [`World`] / [`WorldModel`].
+//!
+//! Read: `<sdf><world>`, `<model>` (`<static>`, `<pose>`, nested `<model>`),
+//! `<link>` (`<pose>`), `<collision>` and `<visual>` (`<pose>`,
+//! `<geometry>` box/cylinder/sphere/plane/mesh (STL, `<scale>`), visual
+//! `<material><ambient|diffuse>`), `<include>` (`<uri>`, `<name>`,
+//! `<pose>`, `<static>`). Poses compose model -> link -> collision.
+//!
+//! Not read, on purpose: joints (a non-static model's links are welded
+//! together at their initial poses), plugins, lights, physics, `<state>`
+//! (a saved world's poses come from the `<model>` elements, not the
+//! snapshot), `<pose relative_to>` / `<frame>` (an error), inertials.
+//! Unknown elements are skipped with a `log::debug!` line.
+
+use super::error::{read_text, ModelError};
+use super::geometry::{PlacedShape, Shape};
+use super::occupancy;
+use super::search_path::{resolve_uri, ModelSearchPath, UriTarget};
+use super::urdf::load_mesh_uri;
+use super::world::{World, WorldModel};
+use super::xml::{parse_document, parse_vec, XmlFile};
+use nalgebra::{Isometry3, Vector3};
+use roxmltree::Node;
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+/// Includes nested deeper than this are taken for a cycle.
+const MAX_INCLUDE_DEPTH: usize = 16;
+
+/// Loads a world: `.yaml`/`.yml` is read as a map_server occupancy map and
+/// extruded to walls; anything else (`.world`, `.sdf`) as SDF.
+pub fn load_world(path: &Path, search: &ModelSearchPath) -> Result<World, ModelError> {
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("yaml" | "yml") => occupancy::load_map_world(path),
+        _ => {
+            let xml = read_text(path)?;
+            parse_sdf_world(&xml, path, search)
+        }
+    }
+}
+
+/// Parses SDF world text; `source` names the file (errors, relative URIs).
+pub fn parse_sdf_world(xml: &str, source: &Path, search: &ModelSearchPath) -> Result<World, ModelError> {
+    let doc = parse_document(xml, source)?;
+    let f = XmlFile::new(&doc, source);
+    let root = doc.root_element();
+    if root.tag_name().name() != "sdf" {
+        return Err(f.invalid(root, "the document element of an SDF file must be <sdf>"));
+    }
+    let world = f.require_child(root, "world")?;
+    let base_dir = source.parent().unwrap_or(Path::new("."));
+    let mut models = Vec::new();
+    let mut names = HashSet::new();
+    for child in world.children().filter(|c| c.is_element()) {
+        let model = match child.tag_name().name() {
+            "model" => Some(read_model(&f, child, base_dir, search, 0)?),
+            "include" => read_include(&f, child, search, 0)?,
+            other => {
+                log::debug!("{}:{}: <world>: <{other}> skipped", source.display(), f.line(child));
+                None
+            }
+        };
+        if let Some(m) = model {
+            if !names.insert(m.name.clone()) {
+                return Err(f.invalid(child, format!("a model named {:?} already exists in this world", m.name)));
+            }
+            models.push(m);
+        }
+    }
+    Ok(World {
+        name: world.attribute("name").unwrap_or("default").to_string(),
+        models,
+        source: source.to_path_buf(),
+    })
+}
+
+/// Parses an `<sdf><model>` string as `/gazebo/spawn_sdf_model` receives
+/// it (a bare `<model>` is accepted too). `name_override` replaces the
+/// model's name (the service's `model_name`). Relative URIs resolve against
+/// the working directory.
+pub fn parse_sdf_model(xml: &str, name_override: Option<&str>, search: &ModelSearchPath) -> Result<WorldModel, ModelError> {
+    let source = Path::new("<spawn_sdf_model>");
+    let doc = parse_document(xml, source)?;
+    let f = XmlFile::new(&doc, source);
+    let root = doc.root_element();
+    let model = match root.tag_name().name() {
+        "model" => root,
+        "sdf" => f.require_child(root, "model")?,
+        _ => return Err(f.invalid(root, "expected <sdf><model>...</model></sdf>")),
+    };
+    let mut m = read_model(&f, model, Path::new("."), search, 0)?;
+    if let Some(name) = name_override.filter(|n| !n.is_empty()) {
+        m.name = name.to_string();
+    }
+    Ok(m)
+}
+
+/// Gazebo's `model://ground_plane`: a static infinite plane z = 0.
+pub fn ground_plane() -> WorldModel {
+    let plane = PlacedShape { name: "collision".into(), pose: Isometry3::identity(), shape: Shape::Plane { normal: Vector3::z() } };
+    WorldModel {
+        name: "ground_plane".into(),
+        pose: Isometry3::identity(),
+        is_static: true,
+        collisions: vec![plane.clone()],
+        visuals: vec![PlacedShape { name: "visual".into(), ..plane }],
+        color: Some([0.8, 0.8, 0.8, 1.0]),
+    }
+}
+
+fn read_model(
+    f: &XmlFile,
+    node: Node,
+    base_dir: &Path,
+    search: &ModelSearchPath,
+    depth: usize,
+) -> Result<WorldModel, ModelError> {
+    let name = f.require_attr(node, "name")?.to_string();
+    let mut m = WorldModel {
+        name,
+        pose: f.pose_child(node)?,
+        is_static: f.child_bool(node, "static", false)?,
+        collisions: Vec::new(),
+        visuals: Vec::new(),
+        color: None,
+    };
+    for child in node.children().filter(|c| c.is_element()) {
+        match child.tag_name().name() {
+            "link" => read_link(f, child, base_dir, search, &mut m)?,
+            "model" => {
+                let inner = read_model(f, child, base_dir, search, depth + 1)?;
+                merge_into(&mut m, inner);
+            }
+            "include" => {
+                if let Some(inner) = read_include(f, child, search, depth + 1)? {
+                    merge_into(&mut m, inner);
+                }
+            }
+            "pose" | "static" => {}
+            other => log::debug!("{}:{}: <model {}>: <{other}> skipped", f.file.display(), f.line(child), m.name),
+        }
+    }
+    Ok(m)
+}
+
+/// Welds a nested model into its parent: shapes re-expressed in the
+/// parent's model frame.
+fn merge_into(parent: &mut WorldModel, inner: WorldModel) {
+    let at = inner.pose;
+    let moved = |s: PlacedShape| PlacedShape { pose: at * s.pose, ..s };
+    parent.collisions.extend(inner.collisions.into_iter().map(moved));
+    parent.visuals.extend(inner.visuals.into_iter().map(moved));
+    if parent.color.is_none() {
+        parent.color = inner.color;
+    }
+}
+
+fn read_link(
+    f: &XmlFile,
+    link: Node,
+    base_dir: &Path,
+    search: &ModelSearchPath,
+    m: &mut WorldModel,
+) -> Result<(), ModelError> {
+    let link_pose = f.pose_child(link)?;
+    for child in link.children().filter(|c| c.is_element()) {
+        let tag = child.tag_name().name();
+        match tag {
+            "collision" | "visual" => {
+                let pose = link_pose * f.pose_child(child)?;
+                let geometry = f.require_child(child, "geometry")?;
+                let Some(shape) = read_geometry(f, geometry, tag == "visual", base_dir, search)? else {
+                    continue;
+                };
+                let placed = PlacedShape { name: child.attribute("name").unwrap_or("").to_string(), pose, shape };
+                if tag == "collision" {
+                    m.collisions.push(placed);
+                } else {
+                    if m.color.is_none() {
+                        m.color = read_color(f, child)?;
+                    }
+                    m.visuals.push(placed);
+                }
+            }
+            "pose" => {}
+            other => log::debug!("{}:{}: <link>: <{other}> skipped", f.file.display(), f.line(child)),
+        }
+    }
+    Ok(())
+}
+
+/// The shape in a `<geometry>`; `None` for `<empty/>` and for visual-only
+/// geometry this subset cannot use (skipped with a debug line). A collision
+/// geometry that cannot be used is an error: dropping it would silently
+/// remove an obstacle.
+fn read_geometry(
+    f: &XmlFile,
+    geometry: Node,
+    is_visual: bool,
+    base_dir: &Path,
+    search: &ModelSearchPath,
+) -> Result<Option<Shape>, ModelError> {
+    let Some(g) = geometry.children().find(|c| c.is_element()) else {
+        return Err(f.invalid(geometry, "needs one of <box>, <cylinder>, <sphere>, <plane>, <mesh>, <empty>"));
+    };
+    let positive = |node: Node, v: f64| {
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(f.invalid(node, format!("must be positive, got {v}")))
+        }
+    };
+    let shape = match g.tag_name().name() {
+        "box" => {
+            let size_node = f.require_child(g, "size")?;
+            let s = f.vec_of::<3>(size_node)?;
+            for v in s {
+                positive(size_node, v)?;
+            }
+            Shape::Box { size: Vector3::from(s) }
+        }
+        "cylinder" => {
+            let r = f.require_child(g, "radius")?;
+            let l = f.require_child(g, "length")?;
+            Shape::Cylinder { radius: positive(r, f.f64_of(r)?)?, length: positive(l, f.f64_of(l)?)? }
+        }
+        "sphere" => {
+            let r = f.require_child(g, "radius")?;
+            Shape::Sphere { radius: positive(r, f.f64_of(r)?)? }
+        }
+        "plane" => {
+            let normal = match f.child(g, "normal") {
+                Some(n) => {
+                    let v = Vector3::from(f.vec_of::<3>(n)?);
+                    if v.norm() < 1e-12 {
+                        return Err(f.invalid(n, "plane normal has zero length"));
+                    }
+                    v.normalize()
+                }
+                None => Vector3::z(),
+            };
+            Shape::Plane { normal }
+        }
+        "mesh" => {
+            let uri_node = f.require_child(g, "uri")?;
+            let uri = f.text(uri_node);
+            if is_visual && !uri.to_ascii_lowercase().ends_with(".stl") {
+                log::debug!("{}:{}: visual mesh {uri} is not STL, skipped", f.file.display(), f.line(g));
+                return Ok(None);
+            }
+            if f.child(g, "submesh").is_some() {
+                return Err(f.unsupported(g, "<submesh>"));
+            }
+            let scale = match f.child(g, "scale") {
+                Some(s) => Vector3::from(f.vec_of::<3>(s)?),
+                None => Vector3::repeat(1.0),
+            };
+            Shape::Mesh(load_mesh_uri(f, uri_node, uri, scale, base_dir, search)?)
+        }
+        "empty" => return Ok(None),
+        other if is_visual => {
+            log::debug!("{}:{}: visual geometry <{other}> skipped", f.file.display(), f.line(g));
+            return Ok(None);
+        }
+        other => return Err(f.unsupported(g, format!("collision geometry <{other}>"))),
+    };
+    Ok(Some(shape))
+}
+
+/// `<material><ambient>` (else `<diffuse>`): "r g b a" (or "r g b"), 0..1.
+fn read_color(f: &XmlFile, visual: Node) -> Result<Option<[f32; 4]>, ModelError> {
+    let Some(material) = f.child(visual, "material") else {
+        return Ok(None);
+    };
+    let Some(c) = f.child(material, "ambient").or_else(|| f.child(material, "diffuse")) else {
+        return Ok(None);
+    };
+    let text = f.text(c);
+    let rgba = parse_vec::<4>(text).or_else(|| parse_vec::<3>(text).map(|v| [v[0], v[1], v[2], 1.0]));
+    match rgba {
+        Some(v) => Ok(Some(v.map(|x| x as f32))),
+        None => Err(f.bad_number(c, text, "a colour: 4 numbers r g b a")),
+    }
+}
+
+fn read_include(
+    f: &XmlFile,
+    include: Node,
+    search: &ModelSearchPath,
+    depth: usize,
+) -> Result<Option<WorldModel>, ModelError> {
+    if depth > MAX_INCLUDE_DEPTH {
+        return Err(f.invalid(include, format!("includes nested deeper than {MAX_INCLUDE_DEPTH}: a cycle?")));
+    }
+    let uri_node = f.require_child(include, "uri")?;
+    let uri = f.text(uri_node).to_string();
+    let mut model = match uri.as_str() {
+        // Built-ins (Gazebo's model database always has them).
+        "model://sun" => return Ok(None),
+        "model://ground_plane" => ground_plane(),
+        _ => {
+            let base_dir = f.file.parent().unwrap_or(Path::new("."));
+            let missing = || ModelError::MissingInclude {
+                file: f.file.to_path_buf(),
+                element: f.describe(include),
+                line: f.line(include),
+                uri: uri.clone(),
+                searched: search.model_dirs.clone(),
+            };
+            let target = match resolve_uri(&uri, base_dir, search) {
+                UriTarget::File(p) => p,
+                _ => return Err(missing()),
+            };
+            let (sdf_file, model_dir) = if target.is_dir() {
+                (model_sdf_file(&target).ok_or_else(missing)?, target)
+            } else if target.is_file() {
+                let dir = target.parent().map(Path::to_path_buf).unwrap_or_default();
+                (target, dir)
+            } else {
+                return Err(missing());
+            };
+            read_model_file(&sdf_file, &model_dir, search, depth)?
+        }
+    };
+    if let Some(n) = f.child(include, "name") {
+        model.name = f.text(n).to_string();
+    }
+    if let Some(p) = f.child(include, "pose") {
+        // As in sdformat: the include's pose replaces the model's own.
+        model.pose = f.pose_of(p)?;
+    }
+    if let Some(s) = f.child(include, "static") {
+        model.is_static = f.bool_of(s)?;
+    }
+    Ok(Some(model))
+}
+
+/// The SDF file of a model folder: the `<sdf>` entry of `model.config` with
+/// the highest `version` (Gazebo's choice), else `model.sdf`.
+fn model_sdf_file(dir: &Path) -> Option<PathBuf> {
+    let config = dir.join("model.config");
+    if let Ok(text) = std::fs::read_to_string(&config) {
+        if let Ok(doc) = roxmltree::Document::parse(&text) {
+            let best = doc
+                .descendants()
+                .filter(|n| n.is_element() && n.tag_name().name() == "sdf")
+                .filter_map(|n| {
+                    let file = n.text()?.trim();
+                    let version: Vec<u32> = n
+                        .attribute("version")
+                        .unwrap_or("0")
+                        .split('.')
+                        .map(|p| p.parse().unwrap_or(0))
+                        .collect();
+                    (!file.is_empty()).then(|| (version, file.to_string()))
+                })
+                .max_by(|a, b| a.0.cmp(&b.0));
+            if let Some((_, file)) = best {
+                return Some(dir.join(file));
+            }
+        }
+    }
+    let fallback = dir.join("model.sdf");
+    fallback.is_file().then_some(fallback)
+}
+
+fn read_model_file(
+    sdf_file: &Path,
+    model_dir: &Path,
+    search: &ModelSearchPath,
+    depth: usize,
+) -> Result<WorldModel, ModelError> {
+    let xml = read_text(sdf_file)?;
+    let doc = parse_document(&xml, sdf_file)?;
+    let f = XmlFile::new(&doc, sdf_file);
+    let root = doc.root_element();
+    let model = match root.tag_name().name() {
+        "sdf" => f.require_child(root, "model")?,
+        "model" => root,
+        _ => return Err(f.invalid(root, "a model file must hold <sdf><model>")),
+    };
+    read_model(&f, model, model_dir, search, depth)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::footprint::Footprint2d;
+
+    fn no_search() -> ModelSearchPath {
+        ModelSearchPath::default()
+    }
+
+    #[test]
+    fn poses_compose_model_link_collision_and_color_is_read() {
+        let xml = r#"<sdf version="1.6"><world name="w">
+          <include><uri>model://sun</uri></include>
+          <include><uri>model://ground_plane</uri></include>
+          <light name="l" type="directional"/>
+          <model name="post">
+            <static>true</static>
+            <pose>1 2 0 0 0 1.5707963267948966</pose>
+            <link name="l"><pose>1 0 0 0 0 0</pose>
+              <collision name="c"><pose>0 0 0.25 0 0 0</pose>
+                <geometry><cylinder><radius>0.2</radius><length>0.5</length></cylinder></geometry></collision>
+              <visual name="v"><geometry><cylinder><radius>0.2</radius><length>0.5</length></cylinder></geometry>
+                <material><ambient>0.5 0.5 0.5 1</ambient></material></visual>
+            </link>
+          </model></world></sdf>"#;
+        let w = parse_sdf_world(xml, Path::new("w.world"), &no_search()).unwrap();
+        assert_eq!(w.name, "w");
+        let names: Vec<&str> = w.models.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(names, ["ground_plane", "post"]);
+        let post = &w.models[1];
+        assert!(post.is_static);
+        assert_eq!(post.color, Some([0.5, 0.5, 0.5, 1.0]));
+        // Link x offset 1 turned by the model's 90 degree yaw: world (1, 3).
+        let world_pose = post.pose * post.collisions[0].pose;
+        let t = world_pose.translation.vector;
+        assert!((t - Vector3::new(1.0, 3.0, 0.25)).norm() < 1e-12, "{t}");
+        match &post.footprint_2d()[..] {
+            [Footprint2d::Circle { center, radius }] => {
+                assert!((center.x - 1.0).abs() < 1e-12 && (center.y - 3.0).abs() < 1e-12 && *radius == 0.2)
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn spawn_model_string_with_name_override() {
+        let xml = "<?xml version='1.0'?><sdf version='1.6'><model name='goal'><pose>1 1 0 0 0 0</pose>\
+                   <link name='l'><collision name='c'><geometry><box><size>0.2 0.2 0.2</size></box></geometry></collision></link>\
+                   </model></sdf>";
+        let m = parse_sdf_model(xml, Some("goal_3"), &no_search()).unwrap();
+        assert_eq!(m.name, "goal_3");
+        assert!(!m.is_static);
+        assert_eq!(m.collisions.len(), 1);
+    }
+
+    #[test]
+    fn missing_include_names_uri_and_search_path() {
+        let xml = "<sdf><world name='w'>\n<include>\n<uri>model://no_such_thing</uri></include></world></sdf>";
+        let search = ModelSearchPath::new(vec![PathBuf::from("/nowhere/models")], vec![]);
+        let e = parse_sdf_world(xml, Path::new("w.world"), &search).unwrap_err();
+        match &e {
+            ModelError::MissingInclude { file, line, uri, searched, .. } => {
+                assert_eq!(file, Path::new("w.world"));
+                assert_eq!(*line, 2);
+                assert_eq!(uri, "model://no_such_thing");
+                assert_eq!(searched, &[PathBuf::from("/nowhere/models")]);
+            }
+            other => panic!("{other:?}"),
+        }
+        let msg = e.to_string();
+        assert!(msg.contains("model://no_such_thing") && msg.contains("/nowhere/models"), "{msg}");
+    }
+
+    #[test]
+    fn bad_number_names_element_and_text() {
+        let xml = "<sdf><world name='w'><model name='m'><link name='l'><collision name='c'><geometry>\n\
+                   <box><size>1 two 3</size></box></geometry></collision></link></model></world></sdf>";
+        let e = parse_sdf_world(xml, Path::new("w.world"), &no_search()).unwrap_err();
+        match &e {
+            ModelError::BadNumber { element, text, line, .. } => {
+                assert_eq!(element, "world[w]/model[m]/link[l]/collision[c]/geometry/box/size");
+                assert_eq!(text, "1 two 3");
+                assert_eq!(*line, 2);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn malformed_xml_gives_line_and_column() {
+        let xml = "<sdf><world name='w'>\n  <model name='m'>\n  </world></sdf>";
+        let e = parse_sdf_world(xml, Path::new("broken.world"), &no_search()).unwrap_err();
+        match e {
+            ModelError::Xml { file, line, column, .. } => {
+                assert_eq!(file, Path::new("broken.world"));
+                assert_eq!(line, 3);
+                assert!(column > 0);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn missing_required_elements_are_named() {
+        let no_world = parse_sdf_world("<sdf version='1.6'/>", Path::new("a.world"), &no_search()).unwrap_err();
+        assert!(matches!(&no_world, ModelError::Invalid { element, message, .. }
+            if element == "sdf" && message.contains("<world>")), "{no_world}");
+        let xml = "<sdf><world name='w'><model name='m'><link name='l'><collision name='c'>\
+                   <geometry><cylinder><radius>1</radius></cylinder></geometry></collision></link></model></world></sdf>";
+        let e = parse_sdf_world(xml, Path::new("a.world"), &no_search()).unwrap_err();
+        assert!(matches!(&e, ModelError::Invalid { element, message, .. }
+            if element.ends_with("geometry/cylinder") && message.contains("<length>")), "{e}");
+    }
+
+    #[test]
+    fn include_resolves_model_folder_config_and_overrides() {
+        let root = std::env::temp_dir().join(format!("pro_dueling_sdf_inc_{}", std::process::id()));
+        let dir = root.join("crate_box");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("model.config"),
+            "<model><name>crate</name><sdf version='1.4'>old.sdf</sdf><sdf version='1.6'>crate.sdf</sdf></model>",
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("crate.sdf"),
+            "<sdf version='1.6'><model name='crate'><pose>9 9 9 0 0 0</pose><link name='l'>\
+             <collision name='c'><geometry><box><size>1 1 1</size></box></geometry></collision></link></model></sdf>",
+        )
+        .unwrap();
+        let search = ModelSearchPath::new(vec![root.clone()], vec![]);
+        let xml = "<sdf><world name='w'><include><uri>model://crate_box</uri><name>c1</name>\
+                   <pose>1 0 0.5 0 0 0</pose><static>true</static></include>\
+                   <include><uri>model://crate_box</uri><name>c2</name></include></world></sdf>";
+        let w = parse_sdf_world(xml, Path::new("w.world"), &search).unwrap();
+        assert_eq!(w.models.len(), 2);
+        assert_eq!(w.models[0].name, "c1");
+        assert!(w.models[0].is_static);
+        assert!((w.models[0].pose.translation.vector - Vector3::new(1.0, 0.0, 0.5)).norm() < 1e-12);
+        // Without an include pose the model keeps its own.
+        assert!((w.models[1].pose.translation.vector - Vector3::new(9.0, 9.0, 9.0)).norm() < 1e-12);
+        assert!(!w.models[1].is_static);
+        // Two includes without <name> would clash: an error, not a silent drop.
+        let dup = "<sdf><world name='w'><include><uri>model://crate_box</uri></include>\
+                   <include><uri>model://crate_box</uri></include></world></sdf>";
+        let e = parse_sdf_world(dup, Path::new("w.world"), &search).unwrap_err();
+        assert!(e.to_string().contains("already exists"), "{e}");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+}
