@@ -66,6 +66,8 @@ pub mod sdf;
 pub mod search_path;
 pub mod stl;
 pub mod tasks;
+#[cfg(test)]
+mod paper_worlds;
 mod urdf;
 pub mod world;
 mod xml;
