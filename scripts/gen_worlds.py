@@ -190,7 +190,6 @@ def world_xml(name, lay):
         '  <world name="%s">' % name,
         "    <include><uri>model://sun</uri></include>",
         "    <include><uri>model://ground_plane</uri></include>",
-        "    <physics type=\"ode\"><max_step_size>0.001</max_step_size><real_time_update_rate>1000</real_time_update_rate></physics>",
         model_xml("outer_walls", outer_walls(size)),
     ]
     body = [model_xml(n, parts) for n, parts in lay["obstacles"]]

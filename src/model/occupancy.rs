@@ -54,9 +54,14 @@ pub struct OccupancyMap {
 }
 
 impl OccupancyMap {
-    /// The cell in column `i` (x) and row `j` (y, from the bottom).
-    pub fn cell(&self, i: usize, j: usize) -> Cell {
-        self.cells[j * self.width + i]
+    /// The cell in column `i` (x) and row `j` (y, from the bottom); `None`
+    /// outside the map.
+    pub fn get(&self, i: usize, j: usize) -> Option<Cell> {
+        if i < self.width && j < self.height {
+            Some(self.cells[j * self.width + i])
+        } else {
+            None
+        }
     }
 
     /// Occupied cells as static boxes: each horizontal run of occupied cells
@@ -72,9 +77,9 @@ impl OccupancyMap {
             let mut runs = Vec::new();
             let mut i = 0;
             while i < self.width {
-                if self.cell(i, j) == Cell::Occupied {
+                if self.cells[j * self.width + i] == Cell::Occupied {
                     let start = i;
-                    while i < self.width && self.cell(i, j) == Cell::Occupied {
+                    while i < self.width && self.cells[j * self.width + i] == Cell::Occupied {
                         i += 1;
                     }
                     runs.push((start, i));
@@ -275,6 +280,9 @@ pub(crate) fn parse_pgm(bytes: &[u8]) -> Result<Pgm, String> {
     } else {
         for k in 0..n {
             let v = number(&mut pos, "pixel").map_err(|e| format!("pixel {k}: {e}"))?;
+            if v > maxval {
+                return Err(format!("pixel {k} is {v}, above maxval {maxval}"));
+            }
             pixels.push(v as u16);
         }
     }
@@ -309,9 +317,10 @@ mod tests {
         let pgm = b"P2\n# comment\n4 3\n255\n0 0 255 0\n0 0 255 255\n255 205 255 255\n";
         let path = write_map("ascii", YAML, pgm);
         let map = load_occupancy_map(&path).unwrap();
-        assert_eq!(map.cell(0, 2), Cell::Occupied);
-        assert_eq!(map.cell(1, 0), Cell::Unknown);
-        assert_eq!(map.cell(3, 1), Cell::Free);
+        assert_eq!(map.get(0, 2), Some(Cell::Occupied));
+        assert_eq!(map.get(1, 0), Some(Cell::Unknown));
+        assert_eq!(map.get(3, 1), Some(Cell::Free));
+        assert_eq!(map.get(4, 0), None);
         let boxes = map.wall_boxes();
         // The 2-wide run in the top two rows is one box; the lone top-right
         // cell another.
@@ -353,6 +362,8 @@ mod tests {
         let e = load_occupancy_map(&path).unwrap_err();
         assert!(matches!(&e, ModelError::Read { file, .. } if file.ends_with("missing.pgm")), "{e}");
         assert!(parse_pgm(b"P6 1 1 255\n\0\0\0").unwrap_err().contains("only PGM"));
+        // 65546 would wrap to 10 in 16 bits: caught before the conversion.
+        assert!(parse_pgm(b"P2 1 1 255\n65546\n").unwrap_err().contains("above maxval"));
         std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
     }
 }

@@ -497,6 +497,46 @@ mod tests {
             if element.ends_with("geometry/cylinder") && message.contains("<length>")), "{e}");
     }
 
+    fn fixture(name: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
+    }
+
+    #[test]
+    fn fixture_worlds_fail_with_file_element_and_line() {
+        let search = ModelSearchPath::new(vec![PathBuf::from("/nonexistent/models")], vec![]);
+        let path = fixture("broken.world");
+        match load_world(&path, &search).unwrap_err() {
+            ModelError::Xml { file, line, column, message } => {
+                assert_eq!(file, path);
+                // roxmltree notices the unclosed <model> at </world>.
+                assert_eq!(line, 12, "{message}");
+                assert!(column > 0);
+            }
+            other => panic!("{other}"),
+        }
+        let path = fixture("missing_include.world");
+        match load_world(&path, &search).unwrap_err() {
+            ModelError::MissingInclude { file, element, line, uri, searched } => {
+                assert_eq!((file, element.as_str(), line, uri.as_str()), (path, "world[missing_include]/include", 7, "model://no_such_model"));
+                assert_eq!(searched, [PathBuf::from("/nonexistent/models")]);
+            }
+            other => panic!("{other}"),
+        }
+        let path = fixture("bad_number.world");
+        match load_world(&path, &search).unwrap_err() {
+            ModelError::BadNumber { file, element, line, text, .. } => {
+                assert_eq!((file, element.as_str(), line, text.as_str()), (path, "world[bad_number]/model[post]/pose", 5, "1.0 2.0 0 0 0 zero"));
+            }
+            other => panic!("{other}"),
+        }
+        let path = fixture("no_such.world");
+        let e = load_world(&path, &search).unwrap_err();
+        assert!(matches!(&e, ModelError::Read { file, .. } if file == &path), "{e}");
+        let path = fixture("no_such_map.yaml");
+        let e = load_world(&path, &search).unwrap_err();
+        assert!(matches!(&e, ModelError::Read { file, .. } if file == &path), "{e}");
+    }
+
     #[test]
     fn include_resolves_model_folder_config_and_overrides() {
         let root = std::env::temp_dir().join(format!("pro_dueling_sdf_inc_{}", std::process::id()));

@@ -118,6 +118,9 @@ impl Laser {
     /// models it: 360 samples over 0..2 pi, 5 Hz, range 0.12..3.5 m with
     /// 0.015 m resolution, gaussian noise stddev 0.01 m, topic `scan`, frame
     /// = the link. Used for a laser-like link without a `<sensor>` tag.
+    // 6.28319 is the literal of turtlebot3_gazebo, kept as written (it is
+    // 5e-6 rad above 2 pi), hence the allow.
+    #[allow(clippy::approx_constant)]
     pub fn turtlebot3_lds(link: &str) -> Self {
         Self {
             link: link.to_string(),
@@ -170,6 +173,9 @@ fn check_structure(f: &XmlFile, root: Node) -> Result<(), ModelError> {
                     return Err(f.invalid(geometry, format!("needs one of {GEOMETRIES:?}")));
                 };
                 check_geometry(f, *shape)?;
+                if let Some(material) = f.child(vc, "material") {
+                    f.require_attr(material, "name")?;
+                }
             }
         }
         if let Some(inertial) = f.child(link, "inertial") {
@@ -373,7 +379,7 @@ fn convert_joint(f: &XmlFile, node: Node, j: &urdf_rs::Joint) -> Result<Joint, M
     };
     let axis = Vector3::from(j.axis.xyz.0);
     let norm = axis.norm();
-    if !(norm > 1e-12) {
+    if norm < 1e-12 {
         return Err(f.invalid(node, "joint axis has zero length"));
     }
     Ok(Joint {
