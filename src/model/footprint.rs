@@ -26,10 +26,18 @@ const CIRCLE_SEGMENTS: usize = 32;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Footprint2d {
     /// A disc: upright cylinders and spheres.
-    Circle { center: Point2<f64>, radius: f64 },
+    Circle {
+        /// Centre (m).
+        center: Point2<f64>,
+        /// Radius (m).
+        radius: f64,
+    },
     /// A convex polygon, vertices counter-clockwise: boxes, tilted
     /// cylinders, meshes (their convex hull).
-    Polygon { vertices: Vec<Point2<f64>> },
+    Polygon {
+        /// Corners (m), counter-clockwise.
+        vertices: Vec<Point2<f64>>,
+    },
 }
 
 impl Footprint2d {

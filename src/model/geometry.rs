@@ -11,13 +11,27 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// Full side lengths along x, y, z, in metres.
-    Box { size: Vector3<f64> },
+    Box {
+        /// Side lengths (m).
+        size: Vector3<f64>,
+    },
     /// Radius and full length (along z), in metres.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Full length along z (m).
+        length: f64,
+    },
     /// Radius in metres.
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
     /// An infinite plane through the origin with this unit normal.
-    Plane { normal: Vector3<f64> },
+    Plane {
+        /// Unit normal, pointing to the free side.
+        normal: Vector3<f64>,
+    },
     /// A triangle mesh, already loaded and scaled (metres).
     Mesh(TriangleMesh),
 }
@@ -25,7 +39,9 @@ pub enum Shape {
 /// A triangle mesh loaded from a file (STL), with scale applied.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TriangleMesh {
+    /// Vertex positions in the shape's frame (m).
     pub vertices: Vec<Point3<f64>>,
+    /// Indices into `vertices`, wound as in the file.
     pub triangles: Vec<[u32; 3]>,
     /// The file it came from, for error messages.
     pub source: PathBuf,
@@ -38,6 +54,7 @@ pub struct PlacedShape {
     pub name: String,
     /// Pose of the shape in the owning frame (link or model).
     pub pose: Isometry3<f64>,
+    /// The shape, in its own frame.
     pub shape: Shape,
 }
 
@@ -45,12 +62,16 @@ pub struct PlacedShape {
 /// (counter-clockwise from +x), in whatever frame the owner states.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Pose2 {
+    /// Position along x (m).
     pub x: f64,
+    /// Position along y (m).
     pub y: f64,
+    /// Heading (rad), counter-clockwise from +x.
     pub yaw: f64,
 }
 
 impl Pose2 {
+    /// A pose from x, y (m) and yaw (rad).
     pub const fn new(x: f64, y: f64, yaw: f64) -> Self {
         Self { x, y, yaw }
     }

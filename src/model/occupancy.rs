@@ -30,16 +30,20 @@ struct MapYaml {
 /// One cell of the map, after thresholding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Cell {
+    /// Below `free_thresh`.
     Free,
+    /// Above `occupied_thresh`: becomes wall.
     Occupied,
+    /// In between (map_saver's grey 205): not a wall.
     Unknown,
 }
 
 /// A thresholded occupancy grid.
 #[derive(Debug, Clone)]
 pub struct OccupancyMap {
-    /// Cells per row and rows.
+    /// Cells per row.
     pub width: usize,
+    /// Rows.
     pub height: usize,
     /// Cell side in metres.
     pub resolution: f64,
@@ -209,6 +213,7 @@ pub fn load_occupancy_map(path: &Path) -> Result<OccupancyMap, ModelError> {
 #[derive(Debug)]
 pub(crate) struct Pgm {
     pub width: usize,
+    /// Rows.
     pub height: usize,
     pub maxval: u16,
     pub pixels: Vec<u16>,

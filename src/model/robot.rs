@@ -11,11 +11,14 @@ use std::path::PathBuf;
 /// A parsed robot description.
 #[derive(Debug, Clone)]
 pub struct Robot {
+    /// `<robot name=...>`.
     pub name: String,
     /// Name of the root link (for a TurtleBot-like robot: `base_footprint`,
     /// which lies on the ground plane, z = 0).
     pub root_link: String,
+    /// Every `<link>`, in file order.
     pub links: Vec<Link>,
+    /// Every `<joint>`, in file order; they form a tree rooted at `root_link`.
     pub joints: Vec<Joint>,
     /// From `libgazebo_ros_diff_drive.so`, or fallbacks from the URDF alone.
     pub diff_drive: DiffDrive,
@@ -27,8 +30,10 @@ pub struct Robot {
     pub urdf_xml: String,
 }
 
+/// One URDF `<link>`.
 #[derive(Debug, Clone)]
 pub struct Link {
+    /// `<link name=...>`.
     pub name: String,
     /// Collision shapes, poses relative to this link's frame.
     pub collisions: Vec<PlacedShape>,
@@ -38,21 +43,33 @@ pub struct Link {
     pub mass: f64,
 }
 
+/// The URDF joint `type`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
+    /// `fixed`.
     Fixed,
+    /// `continuous`: unlimited rotation.
     Continuous,
+    /// `revolute`: limited rotation.
     Revolute,
+    /// `prismatic`: sliding.
     Prismatic,
+    /// `floating`: free 6-DOF.
     Floating,
+    /// `planar`: moves in a plane.
     Planar,
 }
 
+/// One URDF `<joint>`.
 #[derive(Debug, Clone)]
 pub struct Joint {
+    /// `<joint name=...>`.
     pub name: String,
+    /// `<joint type=...>`.
     pub kind: JointKind,
+    /// Parent link name.
     pub parent: String,
+    /// Child link name.
     pub child: String,
     /// Pose of the child frame in the parent frame at zero joint position.
     pub origin: Isometry3<f64>,
@@ -72,7 +89,9 @@ pub enum OdometrySource {
 /// Parameters of Gazebo's `libgazebo_ros_diff_drive.so` plugin.
 #[derive(Debug, Clone)]
 pub struct DiffDrive {
+    /// `leftJoint`: the left wheel's joint.
     pub left_joint: String,
+    /// `rightJoint`: the right wheel's joint.
     pub right_joint: String,
     /// Distance between the wheel centres, in metres.
     pub wheel_separation: f64,
@@ -83,15 +102,23 @@ pub struct DiffDrive {
     pub wheel_acceleration: f64,
     /// Torque limit per wheel, in N·m.
     pub wheel_torque: f64,
+    /// `commandTopic`: the geometry_msgs/Twist subscription.
     pub command_topic: String,
+    /// `odometryTopic`: the nav_msgs/Odometry publication.
     pub odometry_topic: String,
+    /// `odometryFrame`: the odometry's parent frame.
     pub odometry_frame: String,
+    /// `robotBaseFrame`: the odometry's child frame.
     pub robot_base_frame: String,
     /// Odometry and wheel tf publication rate, in Hz.
     pub update_rate: f64,
+    /// `odometrySource`.
     pub odometry_source: OdometrySource,
+    /// `publishOdomTF`: broadcast odom -> base frame.
     pub publish_odom_tf: bool,
+    /// `publishWheelTF`: broadcast the wheel links' transforms.
     pub publish_wheel_tf: bool,
+    /// `publishWheelJointState`: publish sensor_msgs/JointState for the wheels.
     pub publish_wheel_joint_state: bool,
 }
 
@@ -104,19 +131,26 @@ pub struct Laser {
     pub pose: Isometry3<f64>,
     /// Scans per second, in Hz.
     pub update_rate: f64,
+    /// Rays per scan (`<horizontal><samples>`), spread evenly from
+    /// `min_angle` to `max_angle` inclusive.
     pub samples: u32,
-    /// Angles in radians, counter-clockwise from the sensor's +x axis.
+    /// First ray's angle in radians, counter-clockwise from the sensor's +x axis.
     pub min_angle: f64,
+    /// Last ray's angle in radians.
     pub max_angle: f64,
-    /// Ranges in metres.
+    /// Shortest reported range, in metres.
     pub range_min: f64,
+    /// Longest reported range, in metres (beyond it: `inf`).
     pub range_max: f64,
+    /// Range quantum, in metres (0 = none).
     pub range_resolution: f64,
-    /// Gaussian noise on each range, in metres (0 = none).
+    /// Mean of the gaussian noise on each range, in metres.
     pub noise_mean: f64,
+    /// Standard deviation of that noise, in metres (0 = none).
     pub noise_stddev: f64,
-    /// From the laser plugin: `topicName` and `frameName`.
+    /// The laser plugin's `topicName` (default `scan`).
     pub topic: String,
+    /// The laser plugin's `frameName` (default: the link).
     pub frame: String,
 }
 

@@ -44,7 +44,9 @@ pub struct TaskSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AlgorithmPair<T> {
+    /// The paper's Pro-Dueling DQN.
     pub pro_dueling: T,
+    /// The baseline DQN.
     pub dqn: T,
 }
 
@@ -55,6 +57,7 @@ pub struct ObstacleSpec {
     pub name: String,
     /// Centre on the floor and heading: x, y (m), yaw (rad).
     pub pose: [f64; 3],
+    /// Box or cylinder, with its sizes.
     #[serde(flatten)]
     pub shape: ObstacleShape,
 }
@@ -63,10 +66,18 @@ pub struct ObstacleSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "shape", rename_all = "snake_case")]
 pub enum ObstacleShape {
-    /// Side lengths x, y, z (m).
-    Box { size: [f64; 3] },
-    /// Radius and height (m).
-    Cylinder { radius: f64, height: f64 },
+    /// An upright box.
+    Box {
+        /// Side lengths x, y, z (m).
+        size: [f64; 3],
+    },
+    /// An upright cylinder.
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Height (m).
+        height: f64,
+    },
 }
 
 impl TaskSpec {

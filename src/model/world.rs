@@ -9,19 +9,25 @@ use super::geometry::PlacedShape;
 use nalgebra::{Isometry3, Point2};
 use std::path::PathBuf;
 
+/// A loaded world.
 #[derive(Debug, Clone)]
 pub struct World {
+    /// `<world name=...>` (a map world: the YAML's file stem).
     pub name: String,
+    /// Every model, in file order (names unique).
     pub models: Vec<WorldModel>,
+    /// The file it came from.
     pub source: PathBuf,
 }
 
 /// One `<model>` of a world (or one spawned at run time).
 #[derive(Debug, Clone)]
 pub struct WorldModel {
+    /// Model name, unique in its world.
     pub name: String,
     /// Model frame in the world frame.
     pub pose: Isometry3<f64>,
+    /// `<static>`: immovable (walls, obstacles) or free to be pushed.
     pub is_static: bool,
     /// Collision shapes, poses relative to the model frame (link and
     /// collision poses already composed).
