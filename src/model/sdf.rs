@@ -538,6 +538,35 @@ mod tests {
     }
 
     #[test]
+    fn nested_model_and_model_uri_mesh_are_welded_into_the_parent() {
+        let root = std::env::temp_dir().join(format!("pro_dueling_sdf_mesh_{}", std::process::id()));
+        let dir = root.join("rock");
+        std::fs::create_dir_all(dir.join("meshes")).unwrap();
+        std::fs::write(dir.join("model.sdf"), "<sdf version='1.6'><model name='rock'/></sdf>").unwrap();
+        std::fs::write(dir.join("meshes/rock.stl"), crate::model::stl::tests::tetra_binary()).unwrap();
+        let search = ModelSearchPath::new(vec![root.clone()], vec![]);
+        let xml = "<sdf><world name='w'><model name='outer'><pose>1 0 0 0 0 0</pose>\
+                   <model name='inner'><pose>0 2 0 0 0 0</pose><link name='l'><collision name='m'><geometry>\
+                   <mesh><uri>model://rock/meshes/rock.stl</uri><scale>2 2 2</scale></mesh></geometry></collision>\
+                   <visual name='v'><geometry><mesh><uri>model://rock/meshes/rock.dae</uri></mesh></geometry></visual></link></model>\
+                   </model></world></sdf>";
+        let w = parse_sdf_world(xml, Path::new("w.world"), &search).unwrap();
+        let outer = w.model("outer").unwrap();
+        assert_eq!(outer.collisions.len(), 1);
+        assert!(outer.visuals.is_empty(), "the COLLADA visual is skipped");
+        assert!((outer.collisions[0].pose.translation.vector - Vector3::new(0.0, 2.0, 0.0)).norm() < 1e-12);
+        match &outer.collisions[0].shape {
+            Shape::Mesh(m) => assert_eq!(m.vertices.iter().map(|v| v.z).fold(0.0, f64::max), 2.0),
+            other => panic!("{other:?}"),
+        }
+        // A COLLADA collision mesh is refused, not dropped.
+        let bad = xml.replace("rock.stl", "rock.dae");
+        let e = parse_sdf_world(&bad, Path::new("w.world"), &search).unwrap_err();
+        assert!(matches!(&e, ModelError::Unsupported { element, .. } if element.ends_with("collision[m]/geometry/mesh/uri")), "{e}");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    #[test]
     fn include_resolves_model_folder_config_and_overrides() {
         let root = std::env::temp_dir().join(format!("pro_dueling_sdf_inc_{}", std::process::id()));
         let dir = root.join("crate_box");
