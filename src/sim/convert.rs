@@ -1,11 +1,9 @@
-//! Conversions at the sim/bullet boundary, and the robot's kinematic tree
-//! flattened into its root frame (at zero joint positions).
+//! Conversions at the sim/bullet boundary.
 
 use super::SimError;
 use crate::bullet::{Pose, Primitive};
-use crate::model::{PlacedShape, Pose2, Robot, Shape};
+use crate::model::{Pose2, Robot, Shape};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use std::collections::HashMap;
 
 /// nalgebra isometry -> Bullet pose.
 pub fn to_pose(iso: &Isometry3<f64>) -> Pose {
@@ -58,56 +56,13 @@ pub fn to_primitive(shape: &Shape) -> Primitive {
     }
 }
 
-/// Pose of every link reachable from the root, in the root frame, with all
-/// joints at zero. Links not connected to the root are left out.
-pub fn link_poses(robot: &Robot) -> HashMap<&str, Isometry3<f64>> {
-    let mut poses: HashMap<&str, Isometry3<f64>> = HashMap::new();
-    poses.insert(robot.root_link.as_str(), Isometry3::identity());
-    // Joints may be listed in any order; sweep until nothing changes. The
-    // bound keeps a malformed (cyclic) description from looping forever.
-    for _ in 0..=robot.joints.len() {
-        let mut changed = false;
-        for j in &robot.joints {
-            if poses.contains_key(j.child.as_str()) {
-                continue;
-            }
-            if let Some(parent) = poses.get(j.parent.as_str()).copied() {
-                poses.insert(j.child.as_str(), parent * j.origin);
-                changed = true;
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    poses
-}
-
-/// Every collision shape of the robot, placed in the root frame.
-pub fn collisions_in_root(robot: &Robot) -> Vec<PlacedShape> {
-    let poses = link_poses(robot);
-    robot
-        .links
-        .iter()
-        .filter_map(|l| poses.get(l.name.as_str()).map(|p| (l, *p)))
-        .flat_map(|(l, p)| {
-            l.collisions.iter().map(move |c| PlacedShape {
-                name: c.name.clone(),
-                pose: p * c.pose,
-                shape: c.shape.clone(),
-            })
-        })
-        .collect()
-}
-
 /// The laser's pose in the robot's root frame: link pose, then sensor pose.
 pub fn laser_in_root(robot: &Robot) -> Result<Option<Isometry3<f64>>, SimError> {
     let Some(laser) = &robot.laser else {
         return Ok(None);
     };
-    let poses = link_poses(robot);
-    match poses.get(laser.link.as_str()) {
-        Some(p) => Ok(Some(p * laser.pose)),
+    match robot.laser_pose() {
+        Some(p) => Ok(Some(p)),
         None => Err(SimError::InvalidRobot {
             robot: robot.name.clone(),
             field: "laser link".into(),
@@ -149,7 +104,11 @@ mod tests {
         let l = laser_in_root(&robot).unwrap().unwrap();
         assert!((l.translation.z - 0.17).abs() < 1e-12);
         assert!(l.translation.x.abs() < 1e-12 && l.translation.y.abs() < 1e-12);
-        let shapes = collisions_in_root(&robot);
-        assert!(shapes.len() >= 3, "base, wheels and laser housing");
+        assert_eq!(
+            robot.collisions_in_root().len(),
+            4,
+            "base, wheels and laser housing"
+        );
+        assert!((robot.footprint_radius() - 0.105).abs() < 1e-12);
     }
 }

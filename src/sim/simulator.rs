@@ -13,8 +13,7 @@
 
 use super::config::SimConfig;
 use super::convert::{
-    collisions_in_root, iso_to_pose2, laser_in_root, pose2_is_finite, pose2_to_iso, to_pose,
-    to_primitive,
+    iso_to_pose2, laser_in_root, pose2_is_finite, pose2_to_iso, to_pose, to_primitive,
 };
 use super::diff_drive::{integrate_arc, ramp, wrap_angle, DriveParams, LEFT, RIGHT};
 use super::laser::{LaserModel, Scan};
@@ -264,7 +263,7 @@ impl Simulator {
         };
 
         let mut bullet = BulletWorld::new()?;
-        let parts = collisions_in_root(robot);
+        let parts = robot.collisions_in_root();
         if parts.is_empty() {
             log::warn!(
                 "robot '{}' has no collision shapes: it will never touch anything",
@@ -1313,5 +1312,68 @@ mod tests {
         assert_eq!(cfg.spawn, Pose2::new(1.0, 2.0, 0.5));
         assert_eq!(cfg.physics_rate_hz, 100.0);
         assert!(cfg.laser_noise);
+    }
+}
+
+#[cfg(test)]
+mod paper_world_tests {
+    use super::*;
+    use crate::model::{load_robot, load_tasks, load_world, ModelSearchPath};
+    use std::path::Path;
+
+    /// The package's own robot in every task world: the start is free, the
+    /// laser sees walls, and a drive towards the goal never yields NaN.
+    #[test]
+    fn package_robot_runs_in_every_task_world() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let robot = load_robot(&root.join("urdf/pro_dueling_burger.urdf")).unwrap();
+        let search = ModelSearchPath::new(vec![root.join("models")], vec![root.to_path_buf()]);
+        let tasks = load_tasks(&root.join("config/tasks.yaml")).unwrap();
+        assert!(tasks.len() >= 5);
+        for task in &tasks {
+            let world = load_world(&task.world_path(root), &search).unwrap();
+            let cfg = SimConfig {
+                spawn: task.start_pose(),
+                laser_noise: false,
+                ..SimConfig::default()
+            };
+            let mut sim = Simulator::new(&robot, &world, cfg).unwrap();
+            for o in &task.obstacles {
+                sim.add_model(&o.to_world_model()).unwrap();
+            }
+            assert!(
+                !sim.in_collision(),
+                "{}: start is in collision: {:?}",
+                task.name,
+                sim.contacts()
+            );
+            let scan = sim.scan();
+            assert_eq!(scan.ranges.len(), 61, "{}", task.name);
+            // Turn towards the goal and drive; the straight line is blocked,
+            // so the robot meets an obstacle (or the laser sees one close).
+            let (dx, dy) = (task.goal[0] - task.start[0], task.goal[1] - task.start[1]);
+            sim.set_robot_pose(Pose2::new(task.start[0], task.start[1], dy.atan2(dx)));
+            sim.set_command(0.15, 0.0);
+            let mut nearest = f32::INFINITY;
+            for _ in 0..200 {
+                sim.step(0.2);
+                let s = sim.scan();
+                assert!(s.ranges.iter().all(|r| !r.is_nan()));
+                nearest = nearest.min(s.ranges[30]);
+                if sim.in_collision() {
+                    break;
+                }
+            }
+            assert!(
+                sim.in_collision(),
+                "{}: the straight line to the goal should be blocked",
+                task.name
+            );
+            assert!(
+                nearest < 0.2,
+                "{}: the obstacle ahead was seen before contact ({nearest})",
+                task.name
+            );
+        }
     }
 }

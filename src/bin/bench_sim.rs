@@ -1,0 +1,154 @@
+//! `bench_sim`: simulation-only control steps per second in each paper world.
+//!
+//! One control step = one 0.2 s control period (all physics substeps) plus one
+//! laser scan, as a lockstep training step costs without ROS. The robot drives
+//! at 0.15 m/s with one of the paper's five angular speeds drawn per step from
+//! a seeded RNG; an episode ends at a collision or after 400 steps and the
+//! simulator is reset, as in training. Single-threaded (one core).
+//!
+//! Usage: `cargo run --release --bin bench_sim -- [--steps N] [--rate HZ]
+//! [--world NAME] [--root PACKAGE_DIR]`
+
+use anyhow::{bail, Context, Result};
+use pro_dueling::model::{load_robot, load_tasks, load_world, ModelSearchPath};
+use pro_dueling::sim::{SimConfig, Simulator};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Control period (s): one 5 Hz laser period, DESIGN.md section 3.
+const CONTROL_PERIOD: f64 = 0.2;
+/// The paper's Table I: angular speeds (rad/s) at 0.15 m/s.
+const ACTIONS: [f64; 5] = [-1.5, -0.75, 0.0, 0.75, 1.5];
+const MAX_EPISODE_STEPS: u32 = 400;
+
+struct Args {
+    steps: u32,
+    rate: f64,
+    world: Option<String>,
+    root: PathBuf,
+}
+
+fn parse_args() -> Result<Args> {
+    let mut args = Args {
+        steps: 20_000,
+        rate: SimConfig::default().physics_rate_hz,
+        world: None,
+        root: PathBuf::from(env!("CARGO_MANIFEST_DIR")),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        let mut value = || it.next().with_context(|| format!("{a} needs a value"));
+        match a.as_str() {
+            "--steps" => args.steps = value()?.parse().context("--steps")?,
+            "--rate" => args.rate = value()?.parse().context("--rate")?,
+            "--world" => args.world = Some(value()?),
+            "--root" => args.root = PathBuf::from(value()?),
+            "-h" | "--help" => {
+                println!("bench_sim [--steps N (20000)] [--rate HZ (100)] [--world NAME] [--root PACKAGE_DIR]");
+                std::process::exit(0);
+            }
+            other => bail!("unknown argument '{other}' (try --help)"),
+        }
+    }
+    Ok(args)
+}
+
+fn run() -> Result<()> {
+    let args = parse_args()?;
+    let robot_path = args.root.join("urdf/pro_dueling_burger.urdf");
+    let robot =
+        load_robot(&robot_path).with_context(|| format!("loading {}", robot_path.display()))?;
+    let tasks = load_tasks(&args.root.join("config/tasks.yaml"))?;
+    let search = ModelSearchPath::new(vec![args.root.join("models")], vec![args.root.clone()]);
+    println!(
+        "bench_sim: {} control steps of {CONTROL_PERIOD} s per world, physics {} Hz, one thread",
+        args.steps, args.rate
+    );
+    println!(
+        "{:<10} {:>6} {:>9} {:>10} {:>8} {:>11} {:>9} {:>9} {:>8}",
+        "world",
+        "shapes",
+        "substeps",
+        "steps/s",
+        "RTF",
+        "substep us",
+        "step us",
+        "scan us",
+        "resets"
+    );
+    for task in &tasks {
+        if args.world.as_deref().is_some_and(|w| w != task.name) {
+            continue;
+        }
+        let world = load_world(&task.world_path(&args.root), &search)?;
+        let cfg = SimConfig {
+            physics_rate_hz: args.rate,
+            spawn: task.start_pose(),
+            ..SimConfig::default()
+        };
+        let mut sim = Simulator::new(&robot, &world, cfg)?;
+        for o in &task.obstacles {
+            sim.add_model(&o.to_world_model())?;
+        }
+        let shapes: usize = world
+            .models
+            .iter()
+            .map(|m| m.collisions.len())
+            .sum::<usize>()
+            + task.obstacles.len();
+        let substeps = sim.substeps_for(CONTROL_PERIOD);
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let (mut t_step, mut t_scan) = (Duration::ZERO, Duration::ZERO);
+        let (mut episode_steps, mut resets) = (0u32, 0u32);
+        let mut checksum = 0.0f64;
+        let start = Instant::now();
+        for _ in 0..args.steps {
+            sim.set_command(0.15, ACTIONS[rng.gen_range(0..ACTIONS.len())]);
+            let t0 = Instant::now();
+            sim.step(CONTROL_PERIOD);
+            let t1 = Instant::now();
+            let scan = sim.scan();
+            t_scan += t1.elapsed();
+            t_step += t1 - t0;
+            checksum += scan
+                .ranges
+                .iter()
+                .filter(|r| r.is_finite())
+                .map(|&r| r as f64)
+                .sum::<f64>();
+            episode_steps += 1;
+            if sim.in_collision() || episode_steps >= MAX_EPISODE_STEPS {
+                sim.reset();
+                episode_steps = 0;
+                resets += 1;
+            }
+        }
+        let wall = start.elapsed().as_secs_f64();
+        let n = args.steps.max(1) as f64;
+        let steps_per_s = n / wall;
+        println!(
+            "{:<10} {:>6} {:>9} {:>10.0} {:>8.0} {:>11.3} {:>9.2} {:>9.2} {:>8}",
+            task.name,
+            shapes,
+            substeps,
+            steps_per_s,
+            steps_per_s * CONTROL_PERIOD,
+            t_step.as_secs_f64() * 1e6 / (n * substeps as f64),
+            t_step.as_secs_f64() * 1e6 / n,
+            t_scan.as_secs_f64() * 1e6 / n,
+            resets
+        );
+        // Keeps the scans from being optimised away and shows runs repeat.
+        log::debug!("{}: range checksum {checksum}", task.name);
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("bench_sim: {e:#}");
+        std::process::exit(1);
+    }
+}
