@@ -89,3 +89,9 @@ pub(crate) mod ffi {
         ) -> Result<()>;
     }
 }
+
+// SAFETY: a `World` owns its Bullet objects outright and touches no
+// thread-local or shared mutable state, so it may move between threads
+// (the ROS node keeps the simulator behind a mutex). It is not `Sync`:
+// Bullet does not document its queries as safe to run concurrently.
+unsafe impl Send for ffi::World {}

@@ -2,6 +2,10 @@
 //! `libgazebo_ros_diff_drive.so`: per-wheel rim acceleration
 //! (`wheelAcceleration`, m/s^2, 0 = unlimited) and the torque limit
 //! (`wheelTorque`), here turned into an acceleration through the robot mass.
+//!
+//! Reference for the plugin's behaviour: gazebo_ros_pkgs,
+//! `gazebo_plugins/src/gazebo_ros_diff_drive.cpp`, `UpdateChild` (rim speeds
+//! `wheel_speed_` in m/s, ramped by `wheel_accel * seconds_since_last_update`).
 
 use crate::model::Pose2;
 

@@ -1297,6 +1297,12 @@ mod tests {
     }
 
     #[test]
+    fn simulator_can_move_to_another_thread() {
+        fn assert_send<T: Send>() {}
+        assert_send::<Simulator>();
+    }
+
+    #[test]
     fn substep_count_follows_the_rate() {
         let sim = sim_with(vec![], quiet());
         assert_eq!(sim.substeps_for(0.2), 20);
