@@ -13,7 +13,7 @@ use crate::model::{
     WorldModel,
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
 
 fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
@@ -238,79 +238,4 @@ pub fn world(name: &str, models: Vec<WorldModel>) -> World {
         models,
         source: PathBuf::from(format!("<fixtures::{name}>")),
     }
-}
-
-/// Four 0.1 m thick, 0.5 m high walls enclosing a `size` x `size` square
-/// centred on the origin, and a ground plane.
-fn arena(size: f64) -> Vec<WorldModel> {
-    let h = size / 2.0;
-    vec![
-        ground_plane(),
-        block("wall_north", 0.0, h, 0.0, [size + 0.1, 0.1, 0.5]),
-        block("wall_south", 0.0, -h, 0.0, [size + 0.1, 0.1, 0.5]),
-        block("wall_east", h, 0.0, FRAC_PI_2, [size + 0.1, 0.1, 0.5]),
-        block("wall_west", -h, 0.0, FRAC_PI_2, [size + 0.1, 0.1, 0.5]),
-    ]
-}
-
-/// A U-shaped obstacle (three boxes) opening towards `-x` in its own frame,
-/// placed at (x, y) and turned by `yaw`.
-fn u_shape(prefix: &str, x: f64, y: f64, yaw: f64, width: f64, depth: f64) -> Vec<WorldModel> {
-    let (c, s) = (yaw.cos(), yaw.sin());
-    let place = |lx: f64, ly: f64| (x + c * lx - s * ly, y + s * lx + c * ly);
-    let (bx, by) = place(depth / 2.0, 0.0);
-    let (lx, ly) = place(0.0, width / 2.0);
-    let (rx, ry) = place(0.0, -width / 2.0);
-    vec![
-        block(
-            &format!("{prefix}_base"),
-            bx,
-            by,
-            yaw + FRAC_PI_2,
-            [width + 0.1, 0.1, 0.5],
-        ),
-        block(&format!("{prefix}_left"), lx, ly, yaw, [depth, 0.1, 0.5]),
-        block(&format!("{prefix}_right"), rx, ry, yaw, [depth, 0.1, 0.5]),
-    ]
-}
-
-/// Stand-ins for the paper's worlds (DESIGN.md section 4: sizes, and an
-/// obstacle on the straight line from start to goal), for benchmarking before
-/// the SDF files exist: `discrete`, `u_shape`, `mixed1`, `mixed2`.
-pub fn paper_scenes() -> Vec<World> {
-    let mut discrete = arena(7.0);
-    for (i, (x, y)) in [
-        (-1.5, -1.5),
-        (0.0, 0.0),
-        (1.0, 1.0),
-        (-1.0, 1.5),
-        (1.5, -1.0),
-        (0.5, -2.0),
-        (-2.0, 0.5),
-    ]
-    .iter()
-    .enumerate()
-    {
-        discrete.push(cylinder(&format!("cylinder_{i}"), *x, *y, 0.25, 0.5));
-    }
-    let mut u = arena(5.0);
-    u.extend(u_shape("u", 0.0, 0.3, 0.0, 1.6, 1.0));
-    let mixed = |flip: f64| {
-        let mut m = arena(6.0);
-        m.extend(u_shape("u", 0.5, 0.0, flip * PI / 4.0, 1.4, 0.9));
-        m.push(block("wall_inner", -1.0, -0.5 * flip, 0.0, [2.0, 0.1, 0.5]));
-        for (i, (x, y)) in [(1.5, 1.5 * flip), (-1.5, 1.0 * flip), (1.8, -1.2 * flip)]
-            .iter()
-            .enumerate()
-        {
-            m.push(cylinder(&format!("cylinder_{i}"), *x, *y, 0.2, 0.5));
-        }
-        m
-    };
-    vec![
-        world("discrete", discrete),
-        world("u_shape", u),
-        world("mixed1", mixed(1.0)),
-        world("mixed2", mixed(-1.0)),
-    ]
 }
