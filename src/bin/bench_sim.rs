@@ -6,6 +6,10 @@
 //! a seeded RNG; an episode ends at a collision or after 400 steps and the
 //! simulator is reset, as in training. Single-threaded (one core).
 //!
+//! Wall-clock rates suffer when other processes share the cores, so the rate
+//! per CPU second of this thread (Linux `/proc/thread-self/schedstat`) is
+//! printed beside it; on an idle machine the two agree.
+//!
 //! Usage: `cargo run --release --bin bench_sim -- [--steps N] [--rate HZ]
 //! [--world NAME] [--root PACKAGE_DIR]`
 
@@ -22,6 +26,14 @@ const CONTROL_PERIOD: f64 = 0.2;
 /// The paper's Table I: angular speeds (rad/s) at 0.15 m/s.
 const ACTIONS: [f64; 5] = [-1.5, -0.75, 0.0, 0.75, 1.5];
 const MAX_EPISODE_STEPS: u32 = 400;
+
+/// CPU time this thread has run, from the first field of
+/// `/proc/thread-self/schedstat` (ns); `None` where that file does not exist.
+fn thread_cpu_time() -> Option<Duration> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
 
 struct Args {
     steps: u32,
@@ -67,11 +79,12 @@ fn run() -> Result<()> {
         args.steps, args.rate
     );
     println!(
-        "{:<10} {:>6} {:>9} {:>10} {:>8} {:>11} {:>9} {:>9} {:>8}",
+        "{:<10} {:>6} {:>9} {:>10} {:>12} {:>8} {:>11} {:>9} {:>9} {:>8}",
         "world",
         "shapes",
         "substeps",
         "steps/s",
+        "steps/cpu-s",
         "RTF",
         "substep us",
         "step us",
@@ -104,6 +117,7 @@ fn run() -> Result<()> {
         let (mut episode_steps, mut resets) = (0u32, 0u32);
         let mut checksum = 0.0f64;
         let start = Instant::now();
+        let cpu_start = thread_cpu_time();
         for _ in 0..args.steps {
             sim.set_command(0.15, ACTIONS[rng.gen_range(0..ACTIONS.len())]);
             let t0 = Instant::now();
@@ -128,12 +142,17 @@ fn run() -> Result<()> {
         let wall = start.elapsed().as_secs_f64();
         let n = args.steps.max(1) as f64;
         let steps_per_s = n / wall;
+        let steps_per_cpu_s = match (cpu_start, thread_cpu_time()) {
+            (Some(a), Some(b)) if b > a => format!("{:.0}", n / (b - a).as_secs_f64()),
+            _ => "n/a".to_owned(),
+        };
         println!(
-            "{:<10} {:>6} {:>9} {:>10.0} {:>8.0} {:>11.3} {:>9.2} {:>9.2} {:>8}",
+            "{:<10} {:>6} {:>9} {:>10.0} {:>12} {:>8.0} {:>11.2} {:>9.2} {:>9.2} {:>8}",
             task.name,
             shapes,
             substeps,
             steps_per_s,
+            steps_per_cpu_s,
             steps_per_s * CONTROL_PERIOD,
             t_step.as_secs_f64() * 1e6 / (n * substeps as f64),
             t_step.as_secs_f64() * 1e6 / n,

@@ -224,12 +224,22 @@ double exact_ray(const btCollisionObject* obj, const btVector3& from, const btVe
   const btCollisionShape* shape = obj->getCollisionShape();
   const int type = shape->getShapeType();
   if (type != BOX_SHAPE_PROXYTYPE && type != CYLINDER_SHAPE_PROXYTYPE &&
-      type != SPHERE_SHAPE_PROXYTYPE) {
+      type != SPHERE_SHAPE_PROXYTYPE && type != STATIC_PLANE_PROXYTYPE) {
     return std::nan("");
   }
   const btTransform& t = obj->getWorldTransform();
   const btVector3 lo3 = t.invXform(from);
   const btVector3 ld3 = t.getBasis().transpose() * dir;
+  if (type == STATIC_PLANE_PROXYTYPE) {
+    // The plane's surface only: a level ray above the ground never meets it,
+    // which is every ray of a level laser, so this early exit is the common case.
+    const auto* plane = static_cast<const btStaticPlaneShape*>(shape);
+    const btVector3& n = plane->getPlaneNormal();
+    const double nd = n.dot(ld3);
+    if (std::abs(nd) < 1e-12) return -1.0;
+    const double tp = (double(plane->getPlaneConstant()) - double(n.dot(lo3))) / nd;
+    return (tp >= 0.0 && tp <= t_max) ? tp : -1.0;
+  }
   const double o[3] = {lo3.x(), lo3.y(), lo3.z()};
   const double d[3] = {ld3.x(), ld3.y(), ld3.z()};
   double lo = -std::numeric_limits<double>::infinity();
@@ -261,8 +271,8 @@ double exact_ray(const btCollisionObject* obj, const btVector3& from, const btVe
 }
 
 // Visits the broadphase candidates of one ray and keeps the nearest hit:
-// exact routines for primitives, Bullet's own ray test for the rest (meshes
-// use Bullet's exact triangle test; planes and hulls its GJK cast).
+// exact routines for primitives and planes, Bullet's own ray test for the
+// rest (meshes use Bullet's exact triangle test, hulls its GJK cast).
 struct NearestHit : public btBroadphaseRayCallback {
   btVector3 from, to, dir;
   double length;

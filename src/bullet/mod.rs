@@ -379,6 +379,41 @@ mod tests {
     }
 
     #[test]
+    fn tilted_ray_hits_the_ground_plane() {
+        let mut w = BulletWorld::new().unwrap();
+        w.add_static(
+            &Primitive::Plane {
+                normal: [0.0, 0.0, 1.0],
+            },
+            &Pose::IDENTITY,
+        )
+        .unwrap();
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        let mut out = [0.0; 2];
+        w.cast_rays([0.0, 0.0, 1.0], &[s, 0.0, -s, 1.0, 0.0, 0.0], 5.0, &mut out)
+            .unwrap();
+        assert!((out[0] - 2f64.sqrt()).abs() < 1e-6, "{}", out[0]);
+        assert!(out[1].is_infinite(), "a level ray never meets the ground");
+    }
+
+    #[test]
+    fn ray_from_inside_a_solid_hits_at_zero() {
+        let mut w = BulletWorld::new().unwrap();
+        w.add_static(
+            &Primitive::Cylinder {
+                radius: 0.5,
+                half_length: 0.5,
+            },
+            &Pose::IDENTITY,
+        )
+        .unwrap();
+        let mut out = [1.0; 1];
+        w.cast_rays([0.1, 0.0, 0.0], &[1.0, 0.0, 0.0], 5.0, &mut out)
+            .unwrap();
+        assert_eq!(out[0], 0.0);
+    }
+
+    #[test]
     fn mesh_is_hit_by_rays() {
         let mut w = BulletWorld::new().unwrap();
         // One triangle in the plane x = 1 covering the +x ray.

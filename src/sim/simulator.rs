@@ -763,7 +763,9 @@ fn iso_is_finite(iso: &Isometry3<f64>) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{block, burger_robot, cylinder, ground_plane, world};
+    use super::super::fixtures::{
+        block, burger_robot, cylinder, ground_plane, single_shape_model, world,
+    };
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -1011,27 +1013,40 @@ mod tests {
 
     #[test]
     fn ground_plane_and_floor_slab_are_not_collisions() {
-        let slab = block("floor", 0.0, 0.0, 0.0, [5.0, 5.0, 0.0]);
-        let slab = WorldModel {
-            pose: Isometry3::translation(0.0, 0.0, -0.05),
-            ..slab
-        };
-        let mut sim = sim_with(
-            vec![WorldModel {
-                collisions: vec![crate::model::PlacedShape {
-                    name: "slab".into(),
-                    pose: Isometry3::identity(),
-                    shape: Shape::Box {
-                        size: nalgebra::Vector3::new(5.0, 5.0, 0.1),
-                    },
-                }],
-                ..slab
-            }],
-            quiet(),
+        // A 0.1 m floor slab whose top is the ground (z = 0), under the ground plane.
+        let slab = single_shape_model(
+            "floor",
+            Isometry3::translation(0.0, 0.0, -0.05),
+            Shape::Box {
+                size: nalgebra::Vector3::new(5.0, 5.0, 0.1),
+            },
         );
+        let mut sim = sim_with(vec![slab], quiet());
+        assert!(!sim.in_collision(), "{:?}", sim.contacts());
         sim.set_command(0.15, 0.5);
         sim.step(2.0);
         assert!(!sim.in_collision(), "{:?}", sim.contacts());
+        // A 3 mm mat is below the 5 mm clearance; without the lift the
+        // wheels sink into it.
+        let mat = || {
+            single_shape_model(
+                "mat",
+                Isometry3::translation(0.0, 0.0, -0.047),
+                Shape::Box {
+                    size: nalgebra::Vector3::new(5.0, 5.0, 0.1),
+                },
+            )
+        };
+        assert!(!sim_with(vec![mat()], quiet()).in_collision());
+        let flush = sim_with(
+            vec![mat()],
+            SimConfig {
+                ground_clearance: 0.0,
+                ..quiet()
+            },
+        );
+        assert!(flush.in_collision());
+        assert_eq!(flush.contacts()[0].model, "mat");
     }
 
     #[test]
