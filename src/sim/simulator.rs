@@ -326,6 +326,9 @@ impl Simulator {
             sim.add_model(m)?;
         }
         sim.reset();
+        // Start the streams after the reset's odometry draw, so that
+        // `reset(); reseed(seed)` replays a new simulator exactly.
+        sim.reseed(sim.cfg.seed);
         Ok(sim)
     }
 
@@ -604,7 +607,9 @@ impl Simulator {
         self.place_robot(self.spawn());
     }
 
-    /// Restarts the random streams from `seed` (as a new simulator would).
+    /// Restarts the random streams from `seed`. Called right after
+    /// [`Self::reset`], the run that follows is bit-identical to that of a new
+    /// simulator built with this seed.
     pub fn reseed(&mut self, seed: u64) {
         self.cfg.seed = seed;
         self.laser_rng = ChaCha8Rng::seed_from_u64(seed);
@@ -1177,9 +1182,16 @@ mod tests {
             },
             ..SimConfig::default()
         };
-        let a = drive_script(&mut sim_with(scene(), noisy(42)));
+        let mut first = sim_with(scene(), noisy(42));
+        let a = drive_script(&mut first);
         let b = drive_script(&mut sim_with(scene(), noisy(42)));
         assert_eq!(a, b);
+        // reset alone continues the random streams; reseed restarts them.
+        first.reset();
+        assert_ne!(drive_script(&mut first).0, a.0);
+        first.reset();
+        first.reseed(42);
+        assert_eq!(drive_script(&mut first), a);
         let c = drive_script(&mut sim_with(scene(), noisy(43)));
         assert_ne!(a.0, c.0, "another seed gives other laser noise");
         assert_ne!(a.1, c.1, "another seed gives other odometry noise");
