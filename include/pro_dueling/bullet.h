@@ -45,8 +45,10 @@ class World {
   std::size_t contact_test(rust::Vec<ContactPoint>& out);
 
   // Casts one ray per direction from `origin` (x,y,z) to origin + dir*max_dist.
-  // `dirs` holds unit x,y,z triples; `out` receives the hit distance (metres)
-  // per ray, or +infinity when nothing is hit.
+  // `dirs` holds x,y,z triples (normalised here); `out` receives the distance
+  // (metres) to the nearest surface per ray, 0 when the origin is inside a
+  // solid primitive, or +infinity when nothing is hit. Boxes, cylinders,
+  // spheres and planes are intersected exactly; meshes and hulls by Bullet.
   void cast_rays(rust::Slice<const double> origin, rust::Slice<const double> dirs,
                  double max_dist, rust::Slice<double> out) const;
 

@@ -23,10 +23,11 @@ namespace bullet {
 
 namespace {
 
-// Bullet rounds the edges of boxes and cylinders with this collision margin
-// (the outer dimensions stay exact). Bullet's default of 4 cm would bend
-// laser rays near corners by centimetres; 1 mm keeps ranges within the 1 mm
-// budget while leaving GJK a little margin to work with.
+// Bullet rounds the edges of boxes and cylinders by their collision margin in
+// contact tests (the outer dimensions stay exact). Its default of 4 cm would
+// let the robot cut a wall's corner by centimetres; 1 mm keeps contacts true
+// to the geometry while leaving GJK a little margin to work with. Laser rays
+// against primitives use the exact outer shape (see exact_ray).
 constexpr btScalar kMaxMargin = btScalar(0.001);
 
 bool finite(double v) { return std::isfinite(v); }
@@ -309,7 +310,6 @@ struct NearestHit : public btBroadphaseRayCallback {
     return true;
   }
 };
-
 
 }  // namespace
 
