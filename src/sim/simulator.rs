@@ -13,8 +13,7 @@
 
 use super::config::SimConfig;
 use super::convert::{
-    collisions_in_root, iso_to_pose2, laser_in_root, pose2_is_finite, pose2_to_iso, to_pose,
-    to_primitive,
+    iso_to_pose2, laser_in_root, pose2_is_finite, pose2_to_iso, to_pose, to_primitive,
 };
 use super::diff_drive::{integrate_arc, ramp, wrap_angle, DriveParams, LEFT, RIGHT};
 use super::laser::{LaserModel, Scan};
@@ -264,7 +263,7 @@ impl Simulator {
         };
 
         let mut bullet = BulletWorld::new()?;
-        let parts = collisions_in_root(robot);
+        let parts = robot.collisions_in_root();
         if parts.is_empty() {
             log::warn!(
                 "robot '{}' has no collision shapes: it will never touch anything",
@@ -327,6 +326,9 @@ impl Simulator {
             sim.add_model(m)?;
         }
         sim.reset();
+        // Start the streams after the reset's odometry draw, so that
+        // `reset(); reseed(seed)` replays a new simulator exactly.
+        sim.reseed(sim.cfg.seed);
         Ok(sim)
     }
 
@@ -605,7 +607,9 @@ impl Simulator {
         self.place_robot(self.spawn());
     }
 
-    /// Restarts the random streams from `seed` (as a new simulator would).
+    /// Restarts the random streams from `seed`. Called right after
+    /// [`Self::reset`], the run that follows is bit-identical to that of a new
+    /// simulator built with this seed.
     pub fn reseed(&mut self, seed: u64) {
         self.cfg.seed = seed;
         self.laser_rng = ChaCha8Rng::seed_from_u64(seed);
@@ -764,7 +768,9 @@ fn iso_is_finite(iso: &Isometry3<f64>) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{block, burger_robot, cylinder, ground_plane, world};
+    use super::super::fixtures::{
+        block, burger_robot, cylinder, ground_plane, single_shape_model, world,
+    };
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -1012,27 +1018,40 @@ mod tests {
 
     #[test]
     fn ground_plane_and_floor_slab_are_not_collisions() {
-        let slab = block("floor", 0.0, 0.0, 0.0, [5.0, 5.0, 0.0]);
-        let slab = WorldModel {
-            pose: Isometry3::translation(0.0, 0.0, -0.05),
-            ..slab
-        };
-        let mut sim = sim_with(
-            vec![WorldModel {
-                collisions: vec![crate::model::PlacedShape {
-                    name: "slab".into(),
-                    pose: Isometry3::identity(),
-                    shape: Shape::Box {
-                        size: nalgebra::Vector3::new(5.0, 5.0, 0.1),
-                    },
-                }],
-                ..slab
-            }],
-            quiet(),
+        // A 0.1 m floor slab whose top is the ground (z = 0), under the ground plane.
+        let slab = single_shape_model(
+            "floor",
+            Isometry3::translation(0.0, 0.0, -0.05),
+            Shape::Box {
+                size: nalgebra::Vector3::new(5.0, 5.0, 0.1),
+            },
         );
+        let mut sim = sim_with(vec![slab], quiet());
+        assert!(!sim.in_collision(), "{:?}", sim.contacts());
         sim.set_command(0.15, 0.5);
         sim.step(2.0);
         assert!(!sim.in_collision(), "{:?}", sim.contacts());
+        // A 3 mm mat is below the 5 mm clearance; without the lift the
+        // wheels sink into it.
+        let mat = || {
+            single_shape_model(
+                "mat",
+                Isometry3::translation(0.0, 0.0, -0.047),
+                Shape::Box {
+                    size: nalgebra::Vector3::new(5.0, 5.0, 0.1),
+                },
+            )
+        };
+        assert!(!sim_with(vec![mat()], quiet()).in_collision());
+        let flush = sim_with(
+            vec![mat()],
+            SimConfig {
+                ground_clearance: 0.0,
+                ..quiet()
+            },
+        );
+        assert!(flush.in_collision());
+        assert_eq!(flush.contacts()[0].model, "mat");
     }
 
     #[test]
@@ -1163,9 +1182,16 @@ mod tests {
             },
             ..SimConfig::default()
         };
-        let a = drive_script(&mut sim_with(scene(), noisy(42)));
+        let mut first = sim_with(scene(), noisy(42));
+        let a = drive_script(&mut first);
         let b = drive_script(&mut sim_with(scene(), noisy(42)));
         assert_eq!(a, b);
+        // reset alone continues the random streams; reseed restarts them.
+        first.reset();
+        assert_ne!(drive_script(&mut first).0, a.0);
+        first.reset();
+        first.reseed(42);
+        assert_eq!(drive_script(&mut first), a);
         let c = drive_script(&mut sim_with(scene(), noisy(43)));
         assert_ne!(a.0, c.0, "another seed gives other laser noise");
         assert_ne!(a.1, c.1, "another seed gives other odometry noise");
@@ -1298,6 +1324,12 @@ mod tests {
     }
 
     #[test]
+    fn simulator_can_move_to_another_thread() {
+        fn assert_send<T: Send>() {}
+        assert_send::<Simulator>();
+    }
+
+    #[test]
     fn substep_count_follows_the_rate() {
         let sim = sim_with(vec![], quiet());
         assert_eq!(sim.substeps_for(0.2), 20);
@@ -1313,5 +1345,68 @@ mod tests {
         assert_eq!(cfg.spawn, Pose2::new(1.0, 2.0, 0.5));
         assert_eq!(cfg.physics_rate_hz, 100.0);
         assert!(cfg.laser_noise);
+    }
+}
+
+#[cfg(test)]
+mod paper_world_tests {
+    use super::*;
+    use crate::model::{load_robot, load_tasks, load_world, ModelSearchPath};
+    use std::path::Path;
+
+    /// The package's own robot in every task world: the start is free, the
+    /// laser sees walls, and a drive towards the goal never yields NaN.
+    #[test]
+    fn package_robot_runs_in_every_task_world() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let robot = load_robot(&root.join("urdf/pro_dueling_burger.urdf")).unwrap();
+        let search = ModelSearchPath::new(vec![root.join("models")], vec![root.to_path_buf()]);
+        let tasks = load_tasks(&root.join("config/tasks.yaml")).unwrap();
+        assert!(tasks.len() >= 5);
+        for task in &tasks {
+            let world = load_world(&task.world_path(root), &search).unwrap();
+            let cfg = SimConfig {
+                spawn: task.start_pose(),
+                laser_noise: false,
+                ..SimConfig::default()
+            };
+            let mut sim = Simulator::new(&robot, &world, cfg).unwrap();
+            for o in &task.obstacles {
+                sim.add_model(&o.to_world_model()).unwrap();
+            }
+            assert!(
+                !sim.in_collision(),
+                "{}: start is in collision: {:?}",
+                task.name,
+                sim.contacts()
+            );
+            let scan = sim.scan();
+            assert_eq!(scan.ranges.len(), 61, "{}", task.name);
+            // Turn towards the goal and drive; the straight line is blocked,
+            // so the robot meets an obstacle (or the laser sees one close).
+            let (dx, dy) = (task.goal[0] - task.start[0], task.goal[1] - task.start[1]);
+            sim.set_robot_pose(Pose2::new(task.start[0], task.start[1], dy.atan2(dx)));
+            sim.set_command(0.15, 0.0);
+            let mut nearest = f32::INFINITY;
+            for _ in 0..200 {
+                sim.step(0.2);
+                let s = sim.scan();
+                assert!(s.ranges.iter().all(|r| !r.is_nan()));
+                nearest = nearest.min(s.ranges[30]);
+                if sim.in_collision() {
+                    break;
+                }
+            }
+            assert!(
+                sim.in_collision(),
+                "{}: the straight line to the goal should be blocked",
+                task.name
+            );
+            assert!(
+                nearest < 0.2,
+                "{}: the obstacle ahead was seen before contact ({nearest})",
+                task.name
+            );
+        }
     }
 }
