@@ -1,0 +1,201 @@
+//! Rewards and episode outcomes: the paper's Eq. 5 and the sparse baseline.
+//!
+//! The paper gives no numbers. Chosen here (all in `config/agent.yaml`):
+//! - `C = 1` per step: the heading term must be small against the terminal
+//!   rewards, otherwise a robot that circles while facing the goal out-earns
+//!   one that reaches it. With gamma = 0.999 a 400-step timeout facing the
+//!   goal is worth at most sum 0.999^t ~ 330, so r_goal must be of that order.
+//! - `r_goal = +200`, `r_collide = -200`: the values of ROBOTIS'
+//!   turtlebot3_machine_learning DQN stages, which this paper's setup
+//!   (TurtleBot3, 5 actions, 0.15 m/s, +-1.5 rad/s) follows.
+//! - `c_d = 0.2 m`: the goal radius of the same ROBOTIS stages; about twice the
+//!   distance travelled in one 0.2 s control period at 0.15 m/s (0.03 m) plus
+//!   the robot radius, so the robot cannot step over the goal.
+//! - `c_o = 0.18 m` measured from the laser at the robot centre: the footprint
+//!   radius 0.105 m plus 0.075 m of margin, which is 2.5 control periods of
+//!   travel; a laser-only collision test must fire before the body touches.
+
+use super::state::Features;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_2;
+
+/// Which reward function an agent is trained with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RewardKind {
+    /// Eq. 5: heading term `+-C` every step plus the terminal rewards.
+    Paper,
+    /// Terminal rewards only (`r_goal` / `r_collide`, 0 otherwise): the
+    /// baseline DQN as the paper's text implies it.
+    Sparse,
+}
+
+/// Reward values and thresholds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RewardConfig {
+    /// Reward function; `None` = chosen by the algorithm: `sparse` for `dqn`,
+    /// `paper` for the others (default: `None`).
+    pub kind: Option<RewardKind>,
+    /// `C` of Eq. 5: +C per step while |theta_g| < pi/2, else -C (default: `1.0`).
+    pub heading: f64,
+    /// `r_goal`, given when the goal distance drops below `goal_distance`
+    /// (default: `200.0`).
+    pub goal: f64,
+    /// `r_collide`, given on collision (default: `-200.0`).
+    pub collision: f64,
+    /// `c_d`: goal reached when `D_g` < this, metres (default: `0.2`).
+    pub goal_distance: f64,
+    /// `c_o`: collision when the smallest laser range < this, metres, measured
+    /// from the laser at the robot centre (default: `0.18`).
+    pub collision_distance: f64,
+    /// Also end the episode as a collision when the simulator reports a
+    /// contact (default: `true`; the paper only has the laser test, but a
+    /// contact the laser misses, e.g. below `range_min`, is still a crash).
+    pub use_contact: bool,
+}
+
+impl Default for RewardConfig {
+    fn default() -> Self {
+        Self {
+            kind: None,
+            heading: 1.0,
+            goal: 200.0,
+            collision: -200.0,
+            goal_distance: 0.2,
+            collision_distance: 0.18,
+            use_contact: true,
+        }
+    }
+}
+
+/// How an episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// Reached the goal (terminal).
+    Goal,
+    /// Hit an obstacle (terminal).
+    Collision,
+    /// Ran out of steps. A truncation, not a terminal state: the transition
+    /// still bootstraps from the next state.
+    Timeout,
+}
+
+impl Outcome {
+    /// `goal`, `collision` or `timeout`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Outcome::Goal => "goal",
+            Outcome::Collision => "collision",
+            Outcome::Timeout => "timeout",
+        }
+    }
+}
+
+/// The reward of one transition and whether it ended the episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Judgement {
+    pub reward: f64,
+    /// `Some(Goal | Collision)` when the episode ends here (terminal).
+    pub terminal: Option<Outcome>,
+}
+
+impl RewardConfig {
+    /// The reward kind after the algorithm default has been applied.
+    pub fn resolved_kind(&self, default: RewardKind) -> RewardKind {
+        self.kind.unwrap_or(default)
+    }
+
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), super::RlError> {
+        use super::RlError;
+        for (field, v) in [
+            ("reward.heading", self.heading),
+            ("reward.goal", self.goal),
+            ("reward.collision", self.collision),
+        ] {
+            if !v.is_finite() {
+                return Err(RlError::config(field, v, "must be finite"));
+            }
+        }
+        for (field, v) in [
+            ("reward.goal_distance", self.goal_distance),
+            ("reward.collision_distance", self.collision_distance),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(RlError::config(field, v, "must be a distance >= 0 in metres"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Judges the state reached after a step. A collision wins over reaching
+    /// the goal in the same step (touching an obstacle is never a success).
+    pub fn judge(&self, kind: RewardKind, f: &Features, contact: bool) -> Judgement {
+        let collided =
+            (f.min_range as f64) < self.collision_distance || (self.use_contact && contact);
+        let terminal = if collided {
+            Some(Outcome::Collision)
+        } else if f.goal_distance < self.goal_distance {
+            Some(Outcome::Goal)
+        } else {
+            None
+        };
+        let r_t = match terminal {
+            Some(Outcome::Goal) => self.goal,
+            Some(Outcome::Collision) => self.collision,
+            _ => 0.0,
+        };
+        let r_theta = match kind {
+            // Eq. 5: strict inequalities, so exactly +-pi/2 gets -C.
+            RewardKind::Paper if f.goal_bearing.abs() < FRAC_PI_2 => self.heading,
+            RewardKind::Paper => -self.heading,
+            RewardKind::Sparse => 0.0,
+        };
+        Judgement {
+            reward: r_theta + r_t,
+            terminal,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn f(d: f64, theta: f64, min: f32) -> Features {
+        Features {
+            goal_distance: d,
+            goal_bearing: theta,
+            min_range: min,
+        }
+    }
+
+    #[test]
+    fn paper_reward_eq5() {
+        let r = RewardConfig::default();
+        let k = RewardKind::Paper;
+        assert_eq!(r.judge(k, &f(2.0, 0.3, 1.0), false), Judgement { reward: 1.0, terminal: None });
+        assert_eq!(r.judge(k, &f(2.0, -2.0, 1.0), false).reward, -1.0);
+        assert_eq!(r.judge(k, &f(2.0, FRAC_PI_2, 1.0), false).reward, -1.0);
+        let goal = r.judge(k, &f(0.1, 0.0, 1.0), false);
+        assert_eq!(goal, Judgement { reward: 201.0, terminal: Some(Outcome::Goal) });
+        let crash = r.judge(k, &f(2.0, 3.0, 0.1), false);
+        assert_eq!(crash, Judgement { reward: -201.0, terminal: Some(Outcome::Collision) });
+        // Collision wins over the goal.
+        assert_eq!(r.judge(k, &f(0.1, 0.0, 0.1), false).terminal, Some(Outcome::Collision));
+    }
+
+    #[test]
+    fn sparse_reward_and_contact() {
+        let r = RewardConfig::default();
+        let k = RewardKind::Sparse;
+        assert_eq!(r.judge(k, &f(2.0, 0.3, 1.0), false).reward, 0.0);
+        assert_eq!(r.judge(k, &f(0.1, 0.3, 1.0), false).reward, 200.0);
+        let c = r.judge(k, &f(2.0, 0.3, 1.0), true);
+        assert_eq!(c, Judgement { reward: -200.0, terminal: Some(Outcome::Collision) });
+        let no_contact = RewardConfig { use_contact: false, ..Default::default() };
+        assert_eq!(no_contact.judge(k, &f(2.0, 0.3, 1.0), true).terminal, None);
+    }
+}
