@@ -5,9 +5,11 @@
 pub mod action;
 pub mod env;
 pub mod error;
+pub mod learner;
 pub mod network;
 pub mod replay;
 pub mod reward;
+pub mod schedule;
 pub mod state;
 
 pub use action::ActionConfig;

@@ -415,3 +415,114 @@ impl QNetwork {
         column_sums(m, h1, &ws.d_h1, g_b1);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn paper_shapes_and_pytorch_names() {
+        let d = NetworkShape::paper(Head::Dueling(Aggregation::Mean));
+        let names: Vec<_> = d.tensors().iter().map(|t| (t.name, t.shape.clone())).collect();
+        assert_eq!(
+            names,
+            vec![
+                ("fc1.weight", vec![128, 14]),
+                ("fc1.bias", vec![128]),
+                ("fc2.weight", vec![64, 128]),
+                ("fc2.bias", vec![64]),
+                ("value.weight", vec![1, 64]),
+                ("value.bias", vec![1]),
+                ("advantage.weight", vec![5, 64]),
+                ("advantage.bias", vec![5]),
+            ]
+        );
+        // 14*128+128 + 128*64+64 + 64+1 + 64*5+5
+        assert_eq!(d.param_count(), 1920 + 8256 + 65 + 325);
+        let p = NetworkShape::paper(Head::Plain);
+        assert_eq!(p.tensors()[4].name, "out.weight");
+        assert_eq!(p.param_count(), 1920 + 8256 + 325);
+        // Tensors tile the flat vector exactly.
+        let total: usize = d.tensors().iter().map(|t| t.len()).sum();
+        assert_eq!(total, d.param_count());
+    }
+
+    #[test]
+    fn init_bounds_follow_fan_in() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let shape = NetworkShape::paper(Head::Dueling(Aggregation::Mean));
+        let net = QNetwork::new(shape, &mut rng);
+        for t in shape.tensors() {
+            let bound = 1.0 / (t.fan_in as f32).sqrt();
+            let vals = &net.params()[t.offset..t.offset + t.len()];
+            assert!(vals.iter().all(|v| v.abs() <= bound), "{}", t.name);
+            if t.len() > 100 {
+                // Uniform: the largest magnitude is close to the bound.
+                let max = vals.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+                assert!(max > 0.9 * bound, "{}: {max} vs {bound}", t.name);
+            }
+        }
+        // Same seed -> same network.
+        let again = QNetwork::new(shape, &mut ChaCha8Rng::seed_from_u64(1));
+        assert_eq!(net, again);
+    }
+
+    #[test]
+    fn mean_aggregation_centres_advantages() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let shape = NetworkShape::paper(Head::Dueling(Aggregation::Mean));
+        let net = QNetwork::new(shape, &mut rng);
+        let mut s = SingleScratch::new(&shape);
+        let mut q = [0.0f32; 5];
+        for k in 0..50 {
+            let x: Vec<f32> = (0..14).map(|i| ((k * 14 + i) as f32 * 0.37).sin()).collect();
+            net.q_single(&x, &mut s, &mut q);
+            let head = net.last_head(&s);
+            let (v, adv) = (head[0], &head[1..]);
+            // Q - V are the centred advantages: they average to zero.
+            let centred_mean = q.iter().map(|qa| qa - v).sum::<f32>() / 5.0;
+            assert!(centred_mean.abs() < 1e-5, "state {k}: {centred_mean}");
+            let argmax = |xs: &[f32]| (0..xs.len()).fold(0, |b, i| if xs[i] > xs[b] { i } else { b });
+            assert_eq!(argmax(&q), argmax(adv), "state {k}");
+        }
+    }
+
+    #[test]
+    fn sum_aggregation_adds() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let shape = NetworkShape::paper(Head::Dueling(Aggregation::Sum));
+        let net = QNetwork::new(shape, &mut rng);
+        let mut s = SingleScratch::new(&shape);
+        let mut q = [0.0f32; 5];
+        let x = [0.3f32; 14];
+        net.q_single(&x, &mut s, &mut q);
+        let head = net.last_head(&s).to_vec();
+        for a in 0..5 {
+            assert!((q[a] - (head[0] + head[1 + a])).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn batch_forward_matches_single() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        for head in [Head::Plain, Head::Dueling(Aggregation::Mean)] {
+            let shape = NetworkShape::paper(head);
+            let net = QNetwork::new(shape, &mut rng);
+            let m = 37;
+            let x: Vec<f32> = (0..m * 14).map(|i| (i as f32 * 0.11).cos()).collect();
+            let mut ws = Workspace::new(&shape, 64);
+            net.forward(&x, m, &mut ws);
+            let mut s = SingleScratch::new(&shape);
+            let mut q = [0.0f32; 5];
+            for r in 0..m {
+                net.q_single(&x[r * 14..(r + 1) * 14], &mut s, &mut q);
+                for a in 0..5 {
+                    let b = ws.q[r * 5 + a];
+                    assert!((q[a] - b).abs() <= 1e-5 * (1.0 + b.abs()), "{head:?} row {r}");
+                }
+            }
+        }
+    }
+}
