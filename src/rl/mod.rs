@@ -3,6 +3,7 @@
 //! loop over any [`RobotEnv`].
 
 pub mod action;
+pub mod agent;
 pub mod env;
 pub mod error;
 pub mod learner;

@@ -1,0 +1,552 @@
+//! Agents by configuration: the baseline DQN, Pro-Dueling DQN and the two
+//! ablations, all the same learner with a different head and replay.
+//!
+//! | `algorithm`   | head    | replay      | default reward |
+//! |---------------|---------|-------------|----------------|
+//! | `dqn`         | plain   | uniform     | `sparse`       |
+//! | `pro_dueling` | dueling | prioritized | `paper`        |
+//! | `dueling`     | dueling | uniform     | `paper`        |
+//! | `per`         | plain   | prioritized | `paper`        |
+//!
+//! The baseline defaults to the sparse reward because the paper presents the
+//! refined reward as one of Pro-Dueling's three changes to "the traditional
+//! DQN" ("to solve the convergence difficulty problem caused by sparse
+//! rewards"); `reward.kind: paper` gives the fair ablation. The ablations keep
+//! the paper reward so that each differs from `pro_dueling` in one component.
+//!
+//! All randomness (network initialisation, exploration, replay sampling)
+//! comes from one `ChaCha8Rng` owned by the agent and seeded from the config.
+
+use super::learner::{LearnStats, Learner, LearnerConfig, LossKind};
+use super::network::{AdamConfig, Aggregation, Head, NetworkShape, QNetwork, SingleScratch};
+use super::replay::{Batch, Replay, ReplayConfig};
+use super::reward::RewardKind;
+use super::schedule::EpsilonSchedule;
+use super::RlError;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// Which agent to build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Algorithm {
+    /// Plain head, uniform replay (the paper's "traditional DQN").
+    Dqn,
+    /// Dueling head, prioritized replay (the paper's algorithm).
+    ProDueling,
+    /// Dueling head, uniform replay (ablation).
+    Dueling,
+    /// Plain head, prioritized replay (ablation).
+    Per,
+}
+
+impl Algorithm {
+    /// Whether the network has the dueling head.
+    pub fn dueling(self) -> bool {
+        matches!(self, Algorithm::ProDueling | Algorithm::Dueling)
+    }
+
+    /// Whether replay is prioritized.
+    pub fn prioritized(self) -> bool {
+        matches!(self, Algorithm::ProDueling | Algorithm::Per)
+    }
+
+    /// The reward used when the config does not name one.
+    pub fn default_reward(self) -> RewardKind {
+        match self {
+            Algorithm::Dqn => RewardKind::Sparse,
+            _ => RewardKind::Paper,
+        }
+    }
+
+    /// The config name (`dqn`, `pro_dueling`, ...).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Algorithm::Dqn => "dqn",
+            Algorithm::ProDueling => "pro_dueling",
+            Algorithm::Dueling => "dueling",
+            Algorithm::Per => "per",
+        }
+    }
+}
+
+/// Agent settings (`agent:` in `config/agent.yaml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AgentConfig {
+    /// Agent variant (default: `pro_dueling`).
+    pub algorithm: Algorithm,
+    /// Seed of the agent's RNG (default: `1`).
+    pub seed: u64,
+    /// Hidden layer widths (default: `[128, 64]`, Fig. 4).
+    pub hidden: [usize; 2],
+    /// Dueling aggregation (default: `mean`, Wang et al.; `sum` = Eq. 4).
+    pub aggregation: Aggregation,
+    /// Optimizer (default: Adam, lr 1e-4 per Table II, PyTorch defaults otherwise).
+    pub optimizer: AdamConfig,
+    /// Loss on the TD error (default: `squared`, Eq. 1).
+    pub loss: LossKind,
+    /// Huber threshold when `loss: huber` (default: `1.0`).
+    pub huber_delta: f64,
+    /// Discount factor (default: `0.999`, Table II "attenuation factor").
+    pub gamma: f64,
+    /// Transitions per learning step (default: `128`, Table II).
+    pub batch_size: usize,
+    /// Learning starts once the buffer holds this many transitions
+    /// (default: `128`, one batch).
+    pub learning_starts: usize,
+    /// One learning step every this many environment steps (default: `1`).
+    pub learn_every: u64,
+    /// Copy the online network into the target network every this many
+    /// learning steps (default: `200`: with one learning step per control
+    /// step that is half a 400-step episode; value information moves back
+    /// about one bootstrap per copy, so the paper's ~250-step paths need a few
+    /// hundred copies, i.e. roughly 100+ episodes, matching the convergence
+    /// the paper reports. ROBOTIS' 2000 would be ten times slower).
+    pub target_update_every: u64,
+    /// Double-DQN targets (van Hasselt et al. 2016) (default: `false`; the
+    /// paper has none).
+    pub double_dqn: bool,
+    /// Replay buffer (uniform or prioritized by `algorithm`).
+    pub replay: ReplayConfig,
+    /// Epsilon-greedy schedule.
+    pub exploration: EpsilonSchedule,
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        Self {
+            algorithm: Algorithm::ProDueling,
+            seed: 1,
+            hidden: [128, 64],
+            aggregation: Aggregation::Mean,
+            optimizer: AdamConfig::default(),
+            loss: LossKind::Squared,
+            huber_delta: 1.0,
+            gamma: 0.999,
+            batch_size: 128,
+            learning_starts: 128,
+            learn_every: 1,
+            target_update_every: 200,
+            double_dqn: false,
+            replay: ReplayConfig::default(),
+            exploration: EpsilonSchedule::default(),
+        }
+    }
+}
+
+impl AgentConfig {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), RlError> {
+        if self.hidden.iter().any(|&h| h == 0) {
+            return Err(RlError::config("agent.hidden", format!("{:?}", self.hidden), "widths must be > 0"));
+        }
+        if !(self.gamma.is_finite() && (0.0..=1.0).contains(&self.gamma)) {
+            return Err(RlError::config("agent.gamma", self.gamma, "must be in [0, 1]"));
+        }
+        if self.batch_size == 0 {
+            return Err(RlError::config("agent.batch_size", self.batch_size, "must be > 0"));
+        }
+        if self.learn_every == 0 {
+            return Err(RlError::config("agent.learn_every", self.learn_every, "must be > 0"));
+        }
+        if self.target_update_every == 0 {
+            return Err(RlError::config(
+                "agent.target_update_every",
+                self.target_update_every,
+                "must be > 0",
+            ));
+        }
+        if !(self.huber_delta.is_finite() && self.huber_delta > 0.0) {
+            return Err(RlError::config("agent.huber_delta", self.huber_delta, "must be > 0"));
+        }
+        let o = &self.optimizer;
+        if !(o.learning_rate.is_finite() && o.learning_rate > 0.0) {
+            return Err(RlError::config("agent.optimizer.learning_rate", o.learning_rate, "must be > 0"));
+        }
+        for (f, v) in [("agent.optimizer.beta1", o.beta1), ("agent.optimizer.beta2", o.beta2)] {
+            if !(0.0..1.0).contains(&v) {
+                return Err(RlError::config(f, v, "must be in [0, 1)"));
+            }
+        }
+        if !(o.eps.is_finite() && o.eps > 0.0) {
+            return Err(RlError::config("agent.optimizer.eps", o.eps, "must be > 0"));
+        }
+        if let Some(c) = o.max_grad_norm {
+            if !(c.is_finite() && c > 0.0) {
+                return Err(RlError::config("agent.optimizer.max_grad_norm", c, "must be > 0 or null"));
+            }
+        }
+        self.replay.validate()?;
+        self.exploration.validate()
+    }
+
+    /// The network shape for states of length `input` and `actions` actions.
+    pub fn shape(&self, input: usize, actions: usize) -> NetworkShape {
+        NetworkShape {
+            input,
+            hidden1: self.hidden[0],
+            hidden2: self.hidden[1],
+            actions,
+            head: if self.algorithm.dueling() {
+                Head::Dueling(self.aggregation)
+            } else {
+                Head::Plain
+            },
+        }
+    }
+}
+
+/// Counters that define where an agent is in its training.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Counters {
+    /// Transitions observed.
+    pub env_steps: u64,
+    /// Learning steps taken.
+    pub learn_steps: u64,
+    /// Episodes finished ([`Agent::end_episode`] calls).
+    pub episodes: u64,
+}
+
+/// A DQN-family agent: networks, optimizer, replay, RNG and counters.
+#[derive(Debug, Clone)]
+pub struct Agent {
+    pub(crate) cfg: AgentConfig,
+    pub(crate) learner: Learner,
+    pub(crate) replay: Replay,
+    batch: Batch,
+    single: SingleScratch,
+    q: Vec<f32>,
+    pub(crate) rng: ChaCha8Rng,
+    pub(crate) counters: Counters,
+}
+
+impl Agent {
+    /// A fresh agent for states of length `input` and `actions` actions.
+    pub fn new(cfg: AgentConfig, input: usize, actions: usize) -> Result<Self, RlError> {
+        cfg.validate()?;
+        if input == 0 {
+            return Err(RlError::config("state dimension", input, "must be > 0"));
+        }
+        if actions == 0 || actions > 255 {
+            return Err(RlError::config("number of actions", actions, "must be in 1..=255"));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+        let shape = cfg.shape(input, actions);
+        let online = QNetwork::new(shape, &mut rng);
+        Self::assemble(cfg, online, rng)
+    }
+
+    /// Builds the agent around an online network (used by `new` and by
+    /// checkpoint loading, which then overwrites the state).
+    pub(crate) fn assemble(cfg: AgentConfig, online: QNetwork, rng: ChaCha8Rng) -> Result<Self, RlError> {
+        let shape = *online.shape();
+        let lcfg = LearnerConfig {
+            gamma: cfg.gamma,
+            loss: cfg.loss,
+            huber_delta: cfg.huber_delta,
+            double_dqn: cfg.double_dqn,
+            optimizer: cfg.optimizer.clone(),
+        };
+        Ok(Self {
+            learner: Learner::new(lcfg, online, cfg.batch_size),
+            replay: Replay::new(&cfg.replay, shape.input, cfg.algorithm.prioritized())?,
+            batch: Batch::new(cfg.batch_size, shape.input),
+            single: SingleScratch::new(&shape),
+            q: vec![0.0; shape.actions],
+            rng,
+            counters: Counters::default(),
+            cfg,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &AgentConfig {
+        &self.cfg
+    }
+
+    /// The network shape.
+    pub fn shape(&self) -> &NetworkShape {
+        self.learner.shape()
+    }
+
+    /// The online network.
+    pub fn online(&self) -> &QNetwork {
+        self.learner.online()
+    }
+
+    /// The target network.
+    pub fn target(&self) -> &QNetwork {
+        self.learner.target()
+    }
+
+    /// The replay buffer.
+    pub fn replay(&self) -> &Replay {
+        &self.replay
+    }
+
+    /// Training counters.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// Current exploration rate.
+    pub fn epsilon(&self) -> f64 {
+        self.cfg
+            .exploration
+            .epsilon(self.counters.episodes, self.counters.env_steps)
+    }
+
+    /// Current importance-sampling exponent (prioritized replay).
+    pub fn beta(&self) -> f64 {
+        self.cfg.replay.beta(self.counters.learn_steps)
+    }
+
+    fn check_state(&self, state: &[f32]) -> Result<(), RlError> {
+        let d = self.shape().input;
+        if state.len() != d {
+            return Err(RlError::Dimension {
+                what: "state",
+                expected: d,
+                got: state.len(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Q-values of one state (a view valid until the next call).
+    pub fn q_values(&mut self, state: &[f32]) -> Result<&[f32], RlError> {
+        self.check_state(state)?;
+        self.learner.online.q_single(state, &mut self.single, &mut self.q);
+        Ok(&self.q)
+    }
+
+    /// The greedy action (first maximum on ties); no randomness.
+    pub fn greedy(&mut self, state: &[f32]) -> Result<usize, RlError> {
+        let q = self.q_values(state)?;
+        let mut best = 0;
+        for (i, &v) in q.iter().enumerate() {
+            if v > q[best] {
+                best = i;
+            }
+        }
+        Ok(best)
+    }
+
+    /// An epsilon-greedy action at the current epsilon.
+    pub fn act(&mut self, state: &[f32]) -> Result<usize, RlError> {
+        self.check_state(state)?;
+        let eps = self.epsilon();
+        if self.rng.gen::<f64>() < eps {
+            Ok(self.rng.gen_range(0..self.shape().actions))
+        } else {
+            self.greedy(state)
+        }
+    }
+
+    /// Stores a transition. `terminal` is true for goal and collision only; a
+    /// timeout is a truncation and must be stored with `terminal = false` so
+    /// that the target bootstraps from `next_state`.
+    pub fn observe(
+        &mut self,
+        state: &[f32],
+        action: usize,
+        reward: f32,
+        next_state: &[f32],
+        terminal: bool,
+    ) -> Result<(), RlError> {
+        if action >= self.shape().actions {
+            return Err(RlError::Action {
+                action,
+                n_actions: self.shape().actions,
+            });
+        }
+        if !reward.is_finite() {
+            return Err(RlError::config("reward", reward, "must be finite"));
+        }
+        self.replay.push(state, action, reward, next_state, terminal)?;
+        self.counters.env_steps += 1;
+        Ok(())
+    }
+
+    /// Whether [`Self::learn`] would take a step now.
+    pub fn ready_to_learn(&self) -> bool {
+        self.replay.len() >= self.cfg.learning_starts.max(self.cfg.batch_size)
+            && self.counters.env_steps % self.cfg.learn_every == 0
+    }
+
+    /// One learning step (sample, update, priorities, target copy) if the
+    /// buffer holds `learning_starts` transitions and the step is due.
+    pub fn learn(&mut self) -> Result<Option<LearnStats>, RlError> {
+        if !self.ready_to_learn() {
+            return Ok(None);
+        }
+        let beta = self.beta();
+        self.replay.sample(beta, &mut self.rng, &mut self.batch);
+        let stats = self.learner.step(&self.batch);
+        self.counters.learn_steps += 1;
+        if !stats.loss.is_finite() {
+            return Err(RlError::Diverged {
+                step: self.counters.learn_steps,
+                loss: stats.loss,
+            });
+        }
+        self.replay
+            .update_priorities(&self.batch.indices, self.learner.td_abs())?;
+        if self.counters.learn_steps % self.cfg.target_update_every == 0 {
+            self.learner.sync_target();
+        }
+        Ok(Some(stats))
+    }
+
+    /// Marks the end of an episode (advances a per-episode epsilon schedule).
+    pub fn end_episode(&mut self) {
+        self.counters.episodes += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small(algorithm: Algorithm) -> AgentConfig {
+        AgentConfig {
+            algorithm,
+            hidden: [16, 16],
+            batch_size: 8,
+            learning_starts: 8,
+            target_update_every: 5,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn variants_by_config() {
+        for (alg, dueling, per) in [
+            (Algorithm::Dqn, false, false),
+            (Algorithm::ProDueling, true, true),
+            (Algorithm::Dueling, true, false),
+            (Algorithm::Per, false, true),
+        ] {
+            let a = Agent::new(small(alg), 14, 5).unwrap();
+            assert_eq!(matches!(a.shape().head, Head::Dueling(_)), dueling);
+            assert_eq!(matches!(a.replay(), Replay::Prioritized(_)), per);
+        }
+        assert_eq!(Algorithm::Dqn.default_reward(), RewardKind::Sparse);
+        assert_eq!(Algorithm::ProDueling.default_reward(), RewardKind::Paper);
+    }
+
+    #[test]
+    fn learning_waits_for_buffer_and_syncs_target() {
+        let mut a = Agent::new(small(Algorithm::ProDueling), 3, 2).unwrap();
+        let s = [0.1f32, 0.2, 0.3];
+        for k in 0..7 {
+            a.observe(&s, k % 2, 1.0, &s, false).unwrap();
+            assert!(a.learn().unwrap().is_none());
+        }
+        a.observe(&s, 0, 1.0, &s, true).unwrap();
+        assert!(a.learn().unwrap().is_some());
+        assert_ne!(a.online().params(), a.target().params());
+        for _ in 0..4 {
+            a.observe(&s, 0, 1.0, &s, false).unwrap();
+            a.learn().unwrap();
+        }
+        assert_eq!(a.counters().learn_steps, 5);
+        assert_eq!(a.online().params(), a.target().params());
+    }
+
+    #[test]
+    fn bad_inputs_are_errors() {
+        let mut a = Agent::new(small(Algorithm::Dqn), 3, 2).unwrap();
+        assert!(matches!(a.act(&[0.0; 4]), Err(RlError::Dimension { .. })));
+        assert!(matches!(a.observe(&[0.0; 3], 2, 0.0, &[0.0; 3], false), Err(RlError::Action { .. })));
+        assert!(a.observe(&[0.0; 3], 1, f32::NAN, &[0.0; 3], false).is_err());
+        let bad = AgentConfig { gamma: 1.5, ..Default::default() };
+        assert!(matches!(Agent::new(bad, 3, 2), Err(RlError::Config { .. })));
+    }
+
+    #[test]
+    fn same_seed_same_behaviour() {
+        let run = || {
+            let mut a = Agent::new(small(Algorithm::ProDueling), 3, 4).unwrap();
+            let mut acts = vec![];
+            for k in 0..60 {
+                let s = [(k as f32 * 0.3).sin(), (k as f32 * 0.7).cos(), 0.5];
+                let act = a.act(&s).unwrap();
+                acts.push(act);
+                a.observe(&s, act, (act as f32) - 1.0, &s, k % 10 == 9).unwrap();
+                a.learn().unwrap();
+                if k % 10 == 9 {
+                    a.end_episode();
+                }
+            }
+            (acts, a.online().params().to_vec())
+        };
+        assert_eq!(run(), run());
+    }
+
+    /// A 10-state chain: actions 0 = left, 1 = right; reaching state 9 ends
+    /// the episode with +10, every other step costs -1; start states are
+    /// drawn uniformly from 0..=8 by the environment's own RNG; 30-step limit
+    /// (truncation). The optimal policy is "right" everywhere.
+    fn learns_chain(algorithm: Algorithm) {
+        let cfg = AgentConfig {
+            algorithm,
+            seed: 7,
+            hidden: [32, 32],
+            optimizer: AdamConfig { learning_rate: 1e-3, ..Default::default() },
+            gamma: 0.9,
+            batch_size: 32,
+            learning_starts: 64,
+            target_update_every: 50,
+            replay: ReplayConfig { capacity: 2000, beta_steps: 3000, ..Default::default() },
+            exploration: EpsilonSchedule {
+                kind: super::super::schedule::DecayKind::Linear,
+                unit: super::super::schedule::DecayUnit::Step,
+                start: 1.0,
+                end: 0.05,
+                duration: 2000,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let mut agent = Agent::new(cfg, 10, 2).unwrap();
+        let mut env_rng = ChaCha8Rng::seed_from_u64(99);
+        let one_hot = |s: usize| {
+            let mut v = [0.0f32; 10];
+            v[s] = 1.0;
+            v
+        };
+        let budget = 4000; // environment steps
+        while agent.counters().env_steps < budget {
+            let mut s = env_rng.gen_range(0..9);
+            for _ in 0..30 {
+                let a = agent.act(&one_hot(s)).unwrap();
+                let s2 = if a == 1 { s + 1 } else { s.saturating_sub(1) };
+                let done = s2 == 9;
+                let r = if done { 10.0 } else { -1.0 };
+                agent.observe(&one_hot(s), a, r, &one_hot(s2), done).unwrap();
+                agent.learn().unwrap();
+                s = s2;
+                if done {
+                    break;
+                }
+            }
+            agent.end_episode();
+        }
+        for s in 0..9 {
+            assert_eq!(agent.greedy(&one_hot(s)).unwrap(), 1, "{algorithm:?}: state {s}, Q = {:?}", agent.q_values(&one_hot(s)).unwrap());
+        }
+    }
+
+    #[test]
+    fn dqn_learns_chain() {
+        learns_chain(Algorithm::Dqn);
+    }
+
+    #[test]
+    fn pro_dueling_learns_chain() {
+        learns_chain(Algorithm::ProDueling);
+    }
+}
