@@ -1,20 +1,51 @@
 //! The learner, without ROS: state builder, rewards, Q-network, replay,
 //! agents (DQN, Pro-Dueling and the ablations), checkpoints, and the training
 //! loop over any [`RobotEnv`].
+//!
+//! Typical use (the ROS trainer does the same over its environment client):
+//! ```no_run
+//! # use pro_dueling::rl::*;
+//! # use pro_dueling::model::Pose2;
+//! # fn demo(env: &mut dyn RobotEnv) -> Result<(), RlError> {
+//! let cfg = RlConfig::load(std::path::Path::new("config/agent.yaml"))?;
+//! let task = Task { start: Pose2::new(-2.5, -2.5, 0.0), goal: [2.0, 2.0], max_steps: cfg.trainer.max_steps };
+//! let mut trainer = Trainer::new(cfg, task)?;
+//! trainer.set_checkpoint_path(Some("run/checkpoints/last.safetensors".into()));
+//! trainer.run(env, 200, &mut |rec| { println!("{rec:?}"); Ok(()) }, None)?;
+//! let eval = trainer.evaluate(env)?;
+//! trainer.save_model(std::path::Path::new("run/model.safetensors"))?;
+//! # let _ = eval; Ok(()) }
+//! ```
 
 pub mod action;
 pub mod agent;
+pub mod checkpoint;
+pub mod config;
 pub mod env;
 pub mod error;
 pub mod learner;
 pub mod network;
+pub mod policy;
 pub mod replay;
 pub mod reward;
 pub mod schedule;
 pub mod state;
+pub mod task;
+pub mod trainer;
+
+#[cfg(test)]
+pub(crate) mod test_env;
 
 pub use action::ActionConfig;
+pub use agent::{Agent, AgentConfig, Algorithm, Counters};
+pub use config::RlConfig;
 pub use env::{Observation, RobotEnv};
 pub use error::{EnvError, RlError};
+pub use learner::{LearnStats, LossKind};
+pub use network::{Aggregation, Head, NetworkShape};
+pub use policy::{Decision, Policy};
 pub use reward::{Outcome, RewardConfig, RewardKind};
+pub use schedule::EpsilonSchedule;
 pub use state::{StateBuilder, StateConfig};
+pub use task::{Task, TaskLogic};
+pub use trainer::{EpisodeRecord, EvalResult, RunSummary, Trainer, TrainerConfig};

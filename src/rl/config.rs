@@ -1,0 +1,126 @@
+//! The learner's configuration file (`config/agent.yaml`): agent, state,
+//! reward, actions and trainer sections, each a `Default` struct.
+
+use super::action::ActionConfig;
+use super::agent::{Agent, AgentConfig};
+use super::reward::{RewardConfig, RewardKind};
+use super::state::StateConfig;
+use super::trainer::TrainerConfig;
+use super::RlError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Everything the learner reads from `config/agent.yaml`. Missing sections
+/// and fields take their documented defaults; unknown fields are errors (a
+/// typo must not silently fall back to a default).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RlConfig {
+    pub agent: AgentConfig,
+    pub state: StateConfig,
+    pub reward: RewardConfig,
+    pub actions: ActionConfig,
+    pub trainer: TrainerConfig,
+}
+
+impl RlConfig {
+    /// Parses YAML; `source` names the file in errors.
+    pub fn from_yaml_str(text: &str, source: &Path) -> Result<Self, RlError> {
+        let cfg: RlConfig = serde_yaml_ng::from_str(text).map_err(|e| RlError::ConfigParse {
+            path: source.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let cfg = cfg.resolved();
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// Reads, resolves and validates a YAML file.
+    pub fn load(path: &Path) -> Result<Self, RlError> {
+        let text = std::fs::read_to_string(path).map_err(|source| RlError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_yaml_str(&text, path)
+    }
+
+    /// The YAML text of this configuration (what a run directory saves).
+    pub fn to_yaml(&self) -> Result<String, RlError> {
+        serde_yaml_ng::to_string(self).map_err(|e| RlError::ConfigParse {
+            path: "<resolved config>".into(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Fills the values that depend on others (the reward kind from the
+    /// algorithm), so the saved config states what actually ran.
+    pub fn resolved(mut self) -> Self {
+        self.reward.kind = Some(self.reward_kind());
+        self
+    }
+
+    /// The reward the agent is trained with.
+    pub fn reward_kind(&self) -> RewardKind {
+        self.reward
+            .resolved_kind(self.agent.algorithm.default_reward())
+    }
+
+    /// Checks every section.
+    pub fn validate(&self) -> Result<(), RlError> {
+        self.agent.validate()?;
+        self.state.validate()?;
+        self.reward.validate()?;
+        self.actions.validate()?;
+        self.trainer.validate()
+    }
+
+    /// A fresh agent sized for this state and action space.
+    pub fn build_agent(&self) -> Result<Agent, RlError> {
+        Agent::new(self.agent.clone(), self.state.dim(), self.actions.len())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rl::agent::Algorithm;
+
+    #[test]
+    fn shipped_config_parses_to_defaults() {
+        let text = include_str!("../../config/agent.yaml");
+        let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent.yaml")).unwrap();
+        assert_eq!(cfg, RlConfig::default().resolved());
+        assert_eq!(cfg.reward_kind(), RewardKind::Paper);
+    }
+
+    #[test]
+    fn reward_default_follows_algorithm() {
+        let dqn = RlConfig::from_yaml_str("agent: {algorithm: dqn}", Path::new("x.yaml")).unwrap();
+        assert_eq!(dqn.agent.algorithm, Algorithm::Dqn);
+        assert_eq!(dqn.reward.kind, Some(RewardKind::Sparse));
+        let fair = RlConfig::from_yaml_str("agent: {algorithm: dqn}\nreward: {kind: paper}", Path::new("x.yaml")).unwrap();
+        assert_eq!(fair.reward_kind(), RewardKind::Paper);
+    }
+
+    #[test]
+    fn errors_name_the_problem() {
+        let typo = RlConfig::from_yaml_str("agent: {gama: 0.9}", Path::new("bad.yaml"));
+        match typo {
+            Err(RlError::ConfigParse { path, message }) => {
+                assert_eq!(path, Path::new("bad.yaml"));
+                assert!(message.contains("gama"), "{message}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let range = RlConfig::from_yaml_str("agent: {gamma: 2.0}", Path::new("bad.yaml"));
+        assert!(matches!(range, Err(RlError::Config { field, .. }) if field == "agent.gamma"));
+    }
+
+    #[test]
+    fn yaml_round_trip_is_exact() {
+        let mut cfg = RlConfig::default().resolved();
+        cfg.agent.optimizer.learning_rate = 0.1 + 0.2; // needs 17 digits
+        let back = RlConfig::from_yaml_str(&cfg.to_yaml().unwrap(), Path::new("x")).unwrap();
+        assert_eq!(back, cfg);
+    }
+}

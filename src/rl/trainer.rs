@@ -1,0 +1,347 @@
+//! The training loop over any [`RobotEnv`]: per step act -> env.step ->
+//! reward -> store -> learn; one [`EpisodeRecord`] per finished episode to a
+//! callback (the run-directory writer); checkpoints every K episodes and at
+//! the end; resume from a checkpoint; greedy evaluation.
+
+use super::agent::Agent;
+use super::config::RlConfig;
+use super::env::RobotEnv;
+use super::reward::Outcome;
+use super::task::{Task, TaskLogic};
+use super::RlError;
+use crate::model::Pose2;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Trainer settings (`trainer:` in `config/agent.yaml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainerConfig {
+    /// Steps per episode before a timeout (default: `400`, Table II).
+    pub max_steps: u32,
+    /// Write a checkpoint after every this many episodes (default: `1`, so a
+    /// killed run loses no finished episode; a checkpoint with a full replay
+    /// buffer is about 1.4 MB and takes a few ms, small next to an episode).
+    pub checkpoint_every: u32,
+}
+
+impl Default for TrainerConfig {
+    fn default() -> Self {
+        Self {
+            max_steps: 400,
+            checkpoint_every: 1,
+        }
+    }
+}
+
+impl TrainerConfig {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), RlError> {
+        if self.max_steps == 0 {
+            return Err(RlError::config("trainer.max_steps", self.max_steps, "must be > 0"));
+        }
+        if self.checkpoint_every == 0 {
+            return Err(RlError::config(
+                "trainer.checkpoint_every",
+                self.checkpoint_every,
+                "must be > 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One finished training episode (one CSV row of the run directory).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// Episode number, from 0.
+    pub episode: u32,
+    /// Control steps taken.
+    pub steps: u32,
+    /// Undiscounted sum of rewards.
+    #[serde(rename = "return")]
+    pub total_reward: f64,
+    pub outcome: Outcome,
+    /// Exploration rate used during the episode.
+    pub epsilon: f64,
+    /// Mean training loss over the episode's learning steps (`None` before
+    /// learning starts).
+    pub mean_loss: Option<f64>,
+    /// Wall-clock duration of the episode, seconds.
+    pub wall_time_s: f64,
+    /// Environment steps per wall-clock second during the episode
+    /// (including learning).
+    pub env_steps_per_s: f64,
+    /// Distance driven, metres (sum of straight segments between poses).
+    pub path_length_m: f64,
+    /// Learning steps taken so far in the run.
+    pub learn_steps: u64,
+}
+
+/// A greedy (epsilon = 0, no learning) run of the task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalResult {
+    pub outcome: Outcome,
+    pub steps: u32,
+    #[serde(rename = "return")]
+    pub total_reward: f64,
+    /// Robot poses from the start to the end, one per control step.
+    pub path: Vec<Pose2>,
+    pub path_length_m: f64,
+}
+
+/// What [`Trainer::run`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Episodes finished in this call.
+    pub episodes_run: u32,
+    /// `true` when the stop flag ended the run early.
+    pub stopped: bool,
+}
+
+/// Agent plus task plus progress: everything a training run needs.
+#[derive(Debug, Clone)]
+pub struct Trainer {
+    pub(crate) cfg: RlConfig,
+    pub(crate) task: Task,
+    pub(crate) agent: Agent,
+    pub(crate) records: Vec<EpisodeRecord>,
+    logic: TaskLogic,
+    checkpoint_path: Option<PathBuf>,
+    state: Vec<f32>,
+    next_state: Vec<f32>,
+}
+
+fn dist(a: &Pose2, b: &Pose2) -> f64 {
+    (a.x - b.x).hypot(a.y - b.y)
+}
+
+impl Trainer {
+    /// A fresh run of `task` with the configuration's agent.
+    pub fn new(cfg: RlConfig, task: Task) -> Result<Self, RlError> {
+        let cfg = cfg.resolved();
+        cfg.validate()?;
+        let agent = cfg.build_agent()?;
+        Self::from_parts(cfg, task, agent, Vec::new())
+    }
+
+    pub(crate) fn from_parts(
+        cfg: RlConfig,
+        task: Task,
+        agent: Agent,
+        records: Vec<EpisodeRecord>,
+    ) -> Result<Self, RlError> {
+        if task.max_steps == 0 {
+            return Err(RlError::config("task.max_steps", task.max_steps, "must be > 0"));
+        }
+        let logic = TaskLogic::new(&cfg)?;
+        let dim = logic.state_dim();
+        if agent.shape().input != dim || agent.shape().actions != logic.actions().len() {
+            return Err(RlError::Dimension {
+                what: "agent network vs. state/action configuration",
+                expected: dim,
+                got: agent.shape().input,
+            });
+        }
+        Ok(Self {
+            cfg,
+            task,
+            agent,
+            records,
+            logic,
+            checkpoint_path: None,
+            state: vec![0.0; dim],
+            next_state: vec![0.0; dim],
+        })
+    }
+
+    /// Continues a run from a checkpoint written by [`Self::save_checkpoint`]:
+    /// same agent, replay, RNG, counters and records; the configuration and
+    /// task are the checkpoint's.
+    pub fn resume(path: &Path) -> Result<Self, RlError> {
+        super::checkpoint::load_trainer(path)
+    }
+
+    /// Where [`Self::run`] writes checkpoints (`None`: nowhere).
+    pub fn set_checkpoint_path(&mut self, path: Option<PathBuf>) {
+        self.checkpoint_path = path;
+    }
+
+    /// Writes a checkpoint now (atomically; see [`super::checkpoint`]).
+    pub fn save_checkpoint(&self, path: &Path) -> Result<(), RlError> {
+        super::checkpoint::save_trainer(self, path)
+    }
+
+    /// Writes the online network alone (for `navigate_node` and PyTorch).
+    pub fn save_model(&self, path: &Path) -> Result<(), RlError> {
+        super::checkpoint::save_model(&self.agent, &self.cfg, path)
+    }
+
+    /// The resolved configuration.
+    pub fn config(&self) -> &RlConfig {
+        &self.cfg
+    }
+
+    /// The task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// The agent.
+    pub fn agent(&self) -> &Agent {
+        &self.agent
+    }
+
+    /// The agent, mutable.
+    pub fn agent_mut(&mut self) -> &mut Agent {
+        &mut self.agent
+    }
+
+    /// Records of all finished episodes of the run (across resumes).
+    pub fn records(&self) -> &[EpisodeRecord] {
+        &self.records
+    }
+
+    /// Number of finished episodes (the next episode's number).
+    pub fn episodes_done(&self) -> u32 {
+        self.records.len() as u32
+    }
+
+    /// Trains until `episodes` episodes of the run are finished (counting
+    /// those before a resume), calling `on_episode` after each and writing a
+    /// checkpoint every `trainer.checkpoint_every` episodes and at the end.
+    ///
+    /// The callback runs before the checkpoint, so after a crash the CSV may
+    /// hold rows past the checkpoint: truncate to [`Self::episodes_done`] of
+    /// the resumed trainer. `stop` is polled every step; a stop mid-episode
+    /// drops that episode (not recorded, no checkpoint: the last checkpoint
+    /// stays consistent) and returns `stopped = true`.
+    pub fn run<E: RobotEnv + ?Sized>(
+        &mut self,
+        env: &mut E,
+        episodes: u32,
+        on_episode: &mut dyn FnMut(&EpisodeRecord) -> Result<(), RlError>,
+        stop: Option<&AtomicBool>,
+    ) -> Result<RunSummary, RlError> {
+        let mut run = 0;
+        let stopped = |s: Option<&AtomicBool>| s.is_some_and(|f| f.load(Ordering::Relaxed));
+        while self.episodes_done() < episodes {
+            if stopped(stop) {
+                return Ok(RunSummary { episodes_run: run, stopped: true });
+            }
+            let Some(rec) = self.run_episode_inner(env, stop)? else {
+                return Ok(RunSummary { episodes_run: run, stopped: true });
+            };
+            run += 1;
+            on_episode(&rec)?;
+            let due = self.episodes_done() % self.cfg.trainer.checkpoint_every == 0
+                || self.episodes_done() >= episodes;
+            if due {
+                if let Some(p) = &self.checkpoint_path {
+                    self.save_checkpoint(p)?;
+                }
+            }
+        }
+        Ok(RunSummary { episodes_run: run, stopped: false })
+    }
+
+    /// Runs one training episode and records it.
+    pub fn run_episode<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<EpisodeRecord, RlError> {
+        match self.run_episode_inner(env, None)? {
+            Some(r) => Ok(r),
+            None => unreachable!("no stop flag given"),
+        }
+    }
+
+    fn run_episode_inner<E: RobotEnv + ?Sized>(
+        &mut self,
+        env: &mut E,
+        stop: Option<&AtomicBool>,
+    ) -> Result<Option<EpisodeRecord>, RlError> {
+        let t0 = Instant::now();
+        let goal = self.task.goal;
+        let epsilon = self.agent.epsilon();
+        let obs = env.reset(self.task.start, goal)?;
+        self.logic.observe(&obs, goal, &mut self.state)?;
+        let mut pose = obs.pose;
+        let (mut steps, mut ret, mut path_len) = (0u32, 0.0f64, 0.0f64);
+        let (mut loss_sum, mut loss_n) = (0.0f64, 0u32);
+        let mut outcome = Outcome::Timeout;
+        while steps < self.task.max_steps {
+            if stop.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                return Ok(None);
+            }
+            let a = self.agent.act(&self.state)?;
+            let (v, w) = self.logic.actions().command(a)?;
+            let obs = env.step(v, w)?;
+            let f = self.logic.observe(&obs, goal, &mut self.next_state)?;
+            let j = self.logic.judge(&f, obs.collided);
+            self.agent
+                .observe(&self.state, a, j.reward as f32, &self.next_state, j.terminal.is_some())?;
+            if let Some(s) = self.agent.learn()? {
+                loss_sum += s.loss as f64;
+                loss_n += 1;
+            }
+            steps += 1;
+            ret += j.reward;
+            path_len += dist(&pose, &obs.pose);
+            pose = obs.pose;
+            std::mem::swap(&mut self.state, &mut self.next_state);
+            if let Some(o) = j.terminal {
+                outcome = o;
+                break;
+            }
+        }
+        self.agent.end_episode();
+        let wall = t0.elapsed().as_secs_f64();
+        let rec = EpisodeRecord {
+            episode: self.records.len() as u32,
+            steps,
+            total_reward: ret,
+            outcome,
+            epsilon,
+            mean_loss: (loss_n > 0).then(|| loss_sum / loss_n as f64),
+            wall_time_s: wall,
+            env_steps_per_s: if wall > 0.0 { steps as f64 / wall } else { 0.0 },
+            path_length_m: path_len,
+            learn_steps: self.agent.counters().learn_steps,
+        };
+        self.records.push(rec.clone());
+        Ok(Some(rec))
+    }
+
+    /// Greedy run of the task (epsilon 0, nothing stored or learned, the
+    /// agent's RNG untouched).
+    pub fn evaluate<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<EvalResult, RlError> {
+        let goal = self.task.goal;
+        let obs = env.reset(self.task.start, goal)?;
+        self.logic.observe(&obs, goal, &mut self.state)?;
+        let mut path = vec![obs.pose];
+        let (mut steps, mut ret, mut len) = (0u32, 0.0f64, 0.0f64);
+        let mut outcome = Outcome::Timeout;
+        while steps < self.task.max_steps {
+            let a = self.agent.greedy(&self.state)?;
+            let (v, w) = self.logic.actions().command(a)?;
+            let obs = env.step(v, w)?;
+            let f = self.logic.observe(&obs, goal, &mut self.state)?;
+            let j = self.logic.judge(&f, obs.collided);
+            steps += 1;
+            ret += j.reward;
+            len += dist(path.last().unwrap_or(&obs.pose), &obs.pose);
+            path.push(obs.pose);
+            if let Some(o) = j.terminal {
+                outcome = o;
+                break;
+            }
+        }
+        Ok(EvalResult {
+            outcome,
+            steps,
+            total_reward: ret,
+            path,
+            path_length_m: len,
+        })
+    }
+}
