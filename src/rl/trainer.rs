@@ -345,3 +345,249 @@ impl Trainer {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rl::agent::Algorithm;
+    use crate::rl::test_env::KinematicEnv;
+
+    fn open_task() -> Task {
+        Task {
+            start: Pose2::new(-1.5, 0.0, std::f64::consts::FRAC_PI_2),
+            goal: [1.0, 0.5],
+            max_steps: 300,
+        }
+    }
+
+    fn cfg(algorithm: Algorithm, decay: f64) -> RlConfig {
+        let mut c = RlConfig::default();
+        c.agent.algorithm = algorithm;
+        c.agent.exploration.decay = decay;
+        c
+    }
+
+    #[test]
+    fn experiment() {
+        for (alg, c, rg) in [(Algorithm::ProDueling, 1.0, 2000.0)] {
+            let mut env = KinematicEnv::new(5.0, vec![]);
+            let mut config = cfg(alg, 0.93);
+            config.reward.heading = c;
+            config.reward.goal = rg;
+            config.reward.collision = -rg;
+            config.reward.kind = Some(crate::rl::RewardKind::Paper);
+            let mut tr = Trainer::new(config, open_task()).unwrap();
+            let t0 = Instant::now();
+            let mut line = String::new();
+            tr.run(&mut env, 60, &mut |r| { line.push(match r.outcome { Outcome::Goal => 'G', Outcome::Collision => 'C', Outcome::Timeout => 'T' }); Ok(()) }, None).unwrap();
+            let e = tr.evaluate(&mut env).unwrap();
+            let g = open_task().goal;
+            let dmin = e.path.iter().map(|p| (p.x - g[0]).hypot(p.y - g[1])).fold(f64::INFINITY, f64::min);
+            let pts: Vec<String> = e.path.iter().step_by(20).map(|p| format!("({:.2},{:.2})", p.x, p.y)).collect();
+            eprintln!("{alg:?} C={c} rg={rg}: {line} eval {:?} {} steps, {:.2} m, {:.1}s dmin {dmin:.2} {}", e.outcome, e.steps, e.path_length_m, t0.elapsed().as_secs_f64(), pts.join(" "));
+        }
+    }
+
+    fn small_cfg(algorithm: Algorithm) -> RlConfig {
+        let mut c = RlConfig::default();
+        c.agent.algorithm = algorithm;
+        c.agent.hidden = [24, 16];
+        c.agent.batch_size = 16;
+        c.agent.learning_starts = 32;
+        c.agent.target_update_every = 20;
+        c.agent.replay.capacity = 300;
+        c.agent.exploration.decay = 0.7;
+        c.trainer.max_steps = 60;
+        c
+    }
+
+    fn small_task() -> Task {
+        Task { start: Pose2::new(-1.0, -1.0, 0.3), goal: [1.0, 1.0], max_steps: 60 }
+    }
+
+    fn small_env() -> KinematicEnv {
+        KinematicEnv::new(3.0, vec![(0.0, 0.0, 0.3)])
+    }
+
+    fn temp_dir(tag: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("pd_rl_{tag}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn assert_same_agent(a: &Agent, b: &Agent) {
+        assert_eq!(a.online().params(), b.online().params());
+        assert_eq!(a.target().params(), b.target().params());
+        assert_eq!(a.learner.adam, b.learner.adam);
+        assert_eq!(a.replay, b.replay);
+        assert_eq!(a.counters(), b.counters());
+        assert_eq!(a.rng, b.rng);
+    }
+
+    /// Records without the wall-clock fields.
+    fn strip(r: &[EpisodeRecord]) -> Vec<(u32, u32, u64, Outcome, u64, Option<u64>, u64)> {
+        r.iter()
+            .map(|r| (r.episode, r.steps, r.total_reward.to_bits(), r.outcome, r.epsilon.to_bits(), r.mean_loss.map(f64::to_bits), r.learn_steps))
+            .collect()
+    }
+
+    #[test]
+    fn checkpoint_round_trip_continues_identically() {
+        for alg in [Algorithm::ProDueling, Algorithm::Dqn] {
+            let dir = temp_dir(&format!("ckpt_{}", alg.as_str()));
+            let path = dir.join("checkpoints/last.safetensors");
+            let mut a = Trainer::new(small_cfg(alg), small_task()).unwrap();
+            a.set_checkpoint_path(Some(path.clone()));
+            a.run(&mut small_env(), 5, &mut |_| Ok(()), None).unwrap();
+            assert!(a.agent().counters().learn_steps > 0, "learning must have started");
+            assert!(path.exists() && path.with_extension("json").exists());
+            assert!(!dir.join("checkpoints/last.safetensors.tmp").exists());
+
+            let mut b = Trainer::resume(&path).unwrap();
+            assert_same_agent(&a.agent, &b.agent);
+            assert_eq!(b.episodes_done(), 5);
+            assert_eq!(strip(a.records()), strip(b.records()));
+            assert_eq!(b.config(), a.config());
+
+            // Same greedy actions on many states.
+            for k in 0..50 {
+                let s: Vec<f32> = (0..14).map(|i| ((k * 14 + i) as f32 * 0.77).sin().abs()).collect();
+                assert_eq!(a.agent_mut().greedy(&s).unwrap(), b.agent_mut().greedy(&s).unwrap());
+            }
+            // Training continues bit-identically.
+            a.run(&mut small_env(), 9, &mut |_| Ok(()), None).unwrap();
+            b.run(&mut small_env(), 9, &mut |_| Ok(()), None).unwrap();
+            assert_same_agent(&a.agent, &b.agent);
+            assert_eq!(strip(a.records()), strip(b.records()));
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+
+    #[test]
+    fn model_file_loads_as_policy() {
+        let dir = temp_dir("model");
+        let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+        tr.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
+        let path = dir.join("model.safetensors");
+        tr.save_model(&path).unwrap();
+        let mut policy = crate::rl::Policy::load(&path).unwrap();
+        let mut env = small_env();
+        let obs = env.reset(small_task().start, small_task().goal).unwrap();
+        let d = policy.decide(&obs, small_task().goal).unwrap();
+        let mut logic = TaskLogic::new(tr.config()).unwrap();
+        let mut s = vec![0.0; 14];
+        logic.observe(&obs, small_task().goal, &mut s).unwrap();
+        assert_eq!(d.action, tr.agent_mut().greedy(&s).unwrap());
+        assert_eq!((d.linear, d.angular), tr.config().actions.command(d.action).unwrap());
+        assert_eq!(d.done, None);
+        // The tensor names a PyTorch user sees.
+        let bytes = std::fs::read(&path).unwrap();
+        let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+        let mut names = st.names();
+        names.sort();
+        assert_eq!(
+            names,
+            vec![
+                "online.advantage.bias",
+                "online.advantage.weight",
+                "online.fc1.bias",
+                "online.fc1.weight",
+                "online.fc2.bias",
+                "online.fc2.weight",
+                "online.value.bias",
+                "online.value.weight"
+            ]
+        );
+        // A policy can also be read from a checkpoint.
+        let ck = dir.join("ck.safetensors");
+        tr.save_checkpoint(&ck).unwrap();
+        let mut p2 = crate::rl::Policy::load(&ck).unwrap();
+        assert_eq!(p2.decide(&obs, small_task().goal).unwrap().action, d.action);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn bad_checkpoints_are_named_errors() {
+        let dir = temp_dir("badck");
+        let missing = dir.join("nope.safetensors");
+        assert!(matches!(Trainer::resume(&missing), Err(RlError::Io { .. })));
+        let junk = dir.join("junk.safetensors");
+        std::fs::write(&junk, b"not a safetensors file at all").unwrap();
+        assert!(matches!(Trainer::resume(&junk), Err(RlError::Checkpoint { .. })));
+        // A model file is not a checkpoint.
+        let tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+        let model = dir.join("model.safetensors");
+        tr.save_model(&model).unwrap();
+        match Trainer::resume(&model) {
+            Err(RlError::Checkpoint { path, reason }) => {
+                assert_eq!(path, model);
+                assert!(reason.contains("format"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn episodes_end_and_timeouts_bootstrap() {
+        // Collision: drive straight into the wall of a small arena.
+        let mut c = small_cfg(Algorithm::ProDueling);
+        c.agent.exploration.start = 0.0;
+        c.agent.exploration.end = 0.0;
+        let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [-0.9, 0.0], max_steps: 60 };
+        let mut tr = Trainer::new(c.clone(), task).unwrap();
+        let mut env = KinematicEnv::new(1.0, vec![]);
+        let rec = tr.run_episode(&mut env).unwrap();
+        assert_ne!(rec.outcome, Outcome::Goal);
+        let store = tr.agent().replay().store();
+        let last = store.len() - 1;
+        match rec.outcome {
+            Outcome::Collision => assert_eq!(store.terminals[last], 1),
+            Outcome::Timeout => {
+                assert_eq!(rec.steps, 60);
+                // Truncation: stored as non-terminal so the target bootstraps.
+                assert_eq!(store.terminals[last], 0);
+            }
+            Outcome::Goal => unreachable!(),
+        }
+        // Goal: start inside the goal radius of a goal straight ahead.
+        let near = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
+        let mut tr = Trainer::new(c.clone(), near).unwrap();
+        let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
+        assert_eq!((rec.outcome, rec.steps), (Outcome::Goal, 1));
+        let store = tr.agent().replay().store();
+        assert_eq!(store.terminals[0], 1);
+        // Timeout: a 3-step limit in an open arena.
+        let short = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [1.0, 1.0], max_steps: 3 };
+        let mut tr = Trainer::new(c, short).unwrap();
+        let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
+        assert_eq!((rec.outcome, rec.steps), (Outcome::Timeout, 3));
+        assert_eq!(tr.agent().replay().store().terminals[..3], [0, 0, 0]);
+        // Chords of arcs of 0.03 m: slightly shorter than 0.09 m when turning.
+        assert!(rec.path_length_m > 0.089 && rec.path_length_m <= 0.09 + 1e-9, "{}", rec.path_length_m);
+    }
+
+    #[test]
+    fn stop_flag_drops_partial_episode() {
+        let stop = AtomicBool::new(false);
+        let mut tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+        let mut n = 0;
+        let s = tr
+            .run(&mut small_env(), 10, &mut |_| {
+                n += 1;
+                if n == 2 {
+                    stop.store(true, Ordering::Relaxed);
+                }
+                Ok(())
+            }, Some(&stop))
+            .unwrap();
+        assert_eq!(s, RunSummary { episodes_run: 2, stopped: true });
+        assert_eq!(tr.episodes_done(), 2);
+        assert_eq!(tr.agent().counters().episodes, 2);
+        // A failing callback stops the run with its error.
+        let mut tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+        let r = tr.run(&mut small_env(), 3, &mut |rec| Err(RlError::Callback { episode: rec.episode, message: "disk full".into() }), None);
+        assert!(matches!(r, Err(RlError::Callback { episode: 0, .. })));
+    }
+}

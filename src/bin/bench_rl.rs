@@ -1,0 +1,139 @@
+//! Learner micro-benchmarks: microseconds per training step (batch 128,
+//! including sampling and the priority update), per action selection (one
+//! state), and per SumTree sample + update of a batch; plus the number of
+//! heap allocations in each, counted by a wrapping global allocator.
+//!
+//! `cargo run --release --bin bench_rl [-- --quick]`. Single thread:
+//! matrixmultiply is built without its `threading` feature.
+
+use pro_dueling::rl::replay::{Batch, PrioritizedReplay};
+use pro_dueling::rl::{Agent, AgentConfig, Algorithm};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::hint::black_box;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+struct Counting;
+static ALLOCS: AtomicU64 = AtomicU64::new(0);
+
+// SAFETY: forwards to the system allocator unchanged; only counts calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        System.alloc(l)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        System.dealloc(p, l)
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        System.realloc(p, l, n)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Runs `f` `n` times; returns (median of 5 repetitions in µs per call,
+/// allocations per call).
+fn time(n: usize, mut f: impl FnMut()) -> (f64, f64) {
+    for _ in 0..n / 10 + 1 {
+        f();
+    }
+    let mut reps = Vec::new();
+    let a0 = ALLOCS.load(Ordering::Relaxed);
+    for _ in 0..5 {
+        let t = Instant::now();
+        for _ in 0..n {
+            f();
+        }
+        reps.push(t.elapsed().as_secs_f64() * 1e6 / n as f64);
+    }
+    let allocs = (ALLOCS.load(Ordering::Relaxed) - a0) as f64 / (5 * n) as f64;
+    reps.sort_by(f64::total_cmp);
+    (reps[2], allocs)
+}
+
+fn filled_agent(algorithm: Algorithm, rng: &mut ChaCha8Rng) -> anyhow::Result<Agent> {
+    let cfg = AgentConfig {
+        algorithm,
+        ..Default::default()
+    };
+    let mut agent = Agent::new(cfg, 14, 5)?;
+    let mut s = [0.0f32; 14];
+    let mut s2 = [0.0f32; 14];
+    for _ in 0..10_000 {
+        s.iter_mut().for_each(|v| *v = rng.gen_range(0.0..1.0));
+        s2.iter_mut().for_each(|v| *v = rng.gen_range(0.0..1.0));
+        let a = rng.gen_range(0..5);
+        agent.observe(&s, a, rng.gen_range(-1.0..1.0), &s2, rng.gen_bool(0.02))?;
+    }
+    Ok(agent)
+}
+
+fn run() -> anyhow::Result<()> {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let scale = if quick { 10 } else { 1 };
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    println!("bench_rl: network 14-128-64-heads, batch 128, replay 10000 (full), one thread");
+    println!("{:<48} {:>10} {:>14}", "operation", "µs/op", "allocs/op");
+    for alg in [Algorithm::ProDueling, Algorithm::Dqn] {
+        let mut agent = filled_agent(alg, &mut rng)?;
+        let mut err = None;
+        let (us, al) = time(2000 / scale, || {
+            if let Err(e) = agent.learn() {
+                err = Some(e);
+            }
+        });
+        if let Some(e) = err {
+            return Err(e.into());
+        }
+        println!("{:<48} {:>10.1} {:>14.2}", format!("train step ({})", alg.as_str()), us, al);
+    }
+    let mut agent = filled_agent(Algorithm::ProDueling, &mut rng)?;
+    let states: Vec<[f32; 14]> = (0..256)
+        .map(|_| std::array::from_fn(|_| rng.gen_range(0.0..1.0)))
+        .collect();
+    let mut k = 0;
+    let (us, al) = time(200_000 / scale, || {
+        k = (k + 1) % states.len();
+        black_box(agent.greedy(&states[k]).ok());
+    });
+    println!("{:<48} {:>10.2} {:>14.2}", "action selection, greedy (one state)", us, al);
+    let (us, al) = time(200_000 / scale, || {
+        k = (k + 1) % states.len();
+        black_box(agent.act(&states[k]).ok());
+    });
+    println!("{:<48} {:>10.2} {:>14.2}", "action selection, epsilon-greedy (one state)", us, al);
+
+    let mut per = PrioritizedReplay::new(10_000, 14, 0.6, 1e-6, None)?;
+    for i in 0..10_000 {
+        per.push(&[i as f32; 14], i % 5, 0.0, &[0.0; 14], false)?;
+    }
+    let mut batch = Batch::new(128, 14);
+    let td: Vec<f32> = (0..128).map(|_| rng.gen_range(0.0..5.0)).collect();
+    let mut idx = vec![0usize; 128];
+    let mut err = None;
+    let (us, al) = time(20_000 / scale, || {
+        per.sample(0.4, &mut rng, &mut batch);
+        idx.copy_from_slice(&batch.indices);
+        if let Err(e) = per.update(&idx, &td) {
+            err = Some(e);
+        }
+    });
+    if let Some(e) = err {
+        return Err(e.into());
+    }
+    println!("{:<48} {:>10.1} {:>14.2}", "PER sample + priority update, batch 128", us, al);
+    println!("(allocs/op of a train step: matrixmultiply allocates its packing buffer inside every sgemm call; the learner itself allocates nothing)");
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("bench_rl: {e:#}");
+        std::process::exit(1);
+    }
+}
