@@ -1,0 +1,21 @@
+//! Run directories, metrics, the shortest-path lower bound, the paper's
+//! plots and the comparison tables. No ROS, no simulator: plain data in,
+//! files out. Definitions of every metric are in `docs/report.md`.
+pub mod episode;
+pub mod error;
+pub mod metrics;
+pub mod paper;
+pub mod path_record;
+pub mod run_dir;
+pub mod shortest_path;
+pub mod summary;
+pub mod world_map;
+
+pub use episode::{EpisodeRecord, Outcome, EPISODE_COLUMNS};
+pub use error::ReportError;
+pub use metrics::{ConvergenceOptions, MeanSd, Smoothness};
+pub use path_record::PathRecord;
+pub use run_dir::{read_episodes, RunDir, RunDirOptions, RunFiles};
+pub use shortest_path::{shortest_path, PlannerOptions, ShortestPath};
+pub use summary::{summarize_run, BoundSummary, GreedySummary, RunMeta, RunSummary};
+pub use world_map::{Obstacle2d, WorldMap2d};

@@ -1,0 +1,613 @@
+//! The run directory of one training run (DESIGN.md section 5):
+//!
+//! ```text
+//! RUN/config.yaml       resolved configuration (any serde value)
+//! RUN/episodes.csv      header + one row per finished episode
+//! RUN/checkpoints/      learner checkpoints (written by rl)
+//! RUN/plots/*.png       figures
+//! RUN/summary.json      report::RunSummary
+//! RUN/eval_path.csv     greedy evaluation path (report::PathRecord)
+//! RUN/world_2d.json     report::WorldMap2d, for maps and the lower bound
+//! ```
+//!
+//! Crash safety of `episodes.csv`: every row is formatted in memory and
+//! handed to the kernel in one `write` of the whole line, then flushed, so a
+//! `kill -9` leaves at most one torn line at the end. Resuming truncates that
+//! torn line and every row after the checkpointed episode.
+//!
+//! The trainer must append an episode's row BEFORE saving a checkpoint that
+//! includes that episode. Then a kill between the two leaves an extra row,
+//! which resume drops and the episode is re-run; the other order could lose
+//! a row, which resume reports as [`ReportError::MissingRows`].
+
+use super::episode::{episode_header, EpisodeRecord};
+use super::error::ReportError;
+use super::path_record::PathRecord;
+use super::summary::RunSummary;
+use super::world_map::WorldMap2d;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::fs::{self, File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Options of a run directory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RunDirOptions {
+    /// Episodes in the rolling success rate written to each row
+    /// (default: 50, the window of the summary's success rate).
+    pub rolling_window: usize,
+    /// `fsync` after every row (default: `false`). Not needed for `kill -9`
+    /// (the kernel keeps written data); only for power loss.
+    pub sync_each_row: bool,
+}
+
+impl Default for RunDirOptions {
+    fn default() -> Self {
+        Self {
+            rolling_window: 50,
+            sync_each_row: false,
+        }
+    }
+}
+
+/// An open run directory, appending episode rows.
+#[derive(Debug)]
+pub struct RunDir {
+    root: PathBuf,
+    episodes: File,
+    last_episode: Option<u32>,
+    /// Success flag of every row in the file, in order.
+    successes: Vec<bool>,
+    options: RunDirOptions,
+}
+
+const EPISODES: &str = "episodes.csv";
+const CONFIG: &str = "config.yaml";
+const SUMMARY: &str = "summary.json";
+const EVAL_PATH: &str = "eval_path.csv";
+const WORLD: &str = "world_2d.json";
+const CHECKPOINTS: &str = "checkpoints";
+const PLOTS: &str = "plots";
+
+impl RunDir {
+    /// Creates (or reuses an empty) run directory: the sub-directories,
+    /// `config.yaml` from `config`, and `episodes.csv` with its header.
+    /// Refuses a directory whose `episodes.csv` already holds rows.
+    pub fn create(root: impl AsRef<Path>, config: &impl Serialize) -> Result<Self, ReportError> {
+        let root = root.as_ref().to_path_buf();
+        for d in [root.clone(), root.join(CHECKPOINTS), root.join(PLOTS)] {
+            fs::create_dir_all(&d).map_err(|e| ReportError::io(&d, e))?;
+        }
+        let csv = root.join(EPISODES);
+        if csv.exists() {
+            let rows = read_episodes(&csv)?.len();
+            if rows > 0 {
+                return Err(ReportError::RunExists { path: csv, rows });
+            }
+        }
+        let yaml = serde_yaml_ng::to_string(config).map_err(|source| ReportError::Yaml {
+            path: root.join(CONFIG),
+            source,
+        })?;
+        write_atomic(&root.join(CONFIG), yaml.as_bytes())?;
+        write_atomic(&csv, format!("{}\n", episode_header()).as_bytes())?;
+        let episodes = open_append(&csv)?;
+        Ok(Self {
+            root,
+            episodes,
+            last_episode: None,
+            successes: Vec::new(),
+            options: RunDirOptions::default(),
+        })
+    }
+
+    /// Reopens a killed run. Keeps the rows up to and including
+    /// `checkpoint_episode` (`None`: no checkpoint yet, keep none) and
+    /// truncates the file after them, dropping a torn last line and rows of
+    /// episodes the checkpoint does not contain. Errors if a complete row
+    /// before the cut does not parse, rows are out of order, or the rows end
+    /// before the checkpoint (an episode would be lost).
+    pub fn open_for_resume(
+        root: impl AsRef<Path>,
+        checkpoint_episode: Option<u32>,
+    ) -> Result<Self, ReportError> {
+        let root = root.as_ref().to_path_buf();
+        for d in [root.join(CHECKPOINTS), root.join(PLOTS)] {
+            fs::create_dir_all(&d).map_err(|e| ReportError::io(&d, e))?;
+        }
+        let csv = root.join(EPISODES);
+        let bytes = fs::read(&csv).map_err(|e| ReportError::io(&csv, e))?;
+        let scan = scan_rows(&csv, &bytes, checkpoint_episode)?;
+        if let Some(ckpt) = checkpoint_episode {
+            let last = scan.rows.last().map(|r| r.episode);
+            if last != Some(ckpt) {
+                return Err(ReportError::MissingRows {
+                    path: csv,
+                    checkpoint: ckpt,
+                    last_row: last,
+                });
+            }
+        }
+        let file = OpenOptions::new()
+            .write(true)
+            .open(&csv)
+            .map_err(|e| ReportError::io(&csv, e))?;
+        file.set_len(scan.keep_bytes as u64)
+            .map_err(|e| ReportError::io(&csv, e))?;
+        file.sync_all().map_err(|e| ReportError::io(&csv, e))?;
+        drop(file);
+        let episodes = open_append(&csv)?;
+        Ok(Self {
+            root,
+            episodes,
+            last_episode: scan.rows.last().map(|r| r.episode),
+            successes: scan.rows.iter().map(|r| r.outcome.is_success()).collect(),
+            options: RunDirOptions::default(),
+        })
+    }
+
+    /// Replaces the options (the rolling rate of later rows uses the new
+    /// window over every row already in the file).
+    pub fn with_options(mut self, options: RunDirOptions) -> Self {
+        self.options = options;
+        self
+    }
+
+    /// Appends one row and flushes it. Fills `success_rate_rolling` from the
+    /// outcomes so far (window [`RunDirOptions::rolling_window`]) and returns
+    /// the row as written. The episode number must exceed the last one.
+    pub fn append_episode(&mut self, mut rec: EpisodeRecord) -> Result<EpisodeRecord, ReportError> {
+        let csv = self.episodes_csv();
+        if let Some(prev) = self.last_episode {
+            if rec.episode <= prev {
+                return Err(ReportError::EpisodeOrder {
+                    path: csv,
+                    line: self.successes.len() + 2,
+                    previous: prev,
+                    episode: rec.episode,
+                });
+            }
+        }
+        self.successes.push(rec.outcome.is_success());
+        let window = self.options.rolling_window.max(1);
+        let recent = &self.successes[self.successes.len().saturating_sub(window)..];
+        rec.success_rate_rolling =
+            recent.iter().filter(|&&s| s).count() as f64 / recent.len() as f64;
+        let line = rec.to_csv_line();
+        // One write of the whole line: a kill leaves it whole or absent,
+        // except for the rare torn write that resume repairs.
+        let res = self
+            .episodes
+            .write_all(line.as_bytes())
+            .and_then(|_| self.episodes.flush())
+            .and_then(|_| {
+                if self.options.sync_each_row {
+                    self.episodes.sync_data()
+                } else {
+                    Ok(())
+                }
+            });
+        if let Err(e) = res {
+            self.successes.pop();
+            return Err(ReportError::io(csv, e));
+        }
+        self.last_episode = Some(rec.episode);
+        Ok(rec)
+    }
+
+    /// Last episode in the file.
+    pub fn last_episode(&self) -> Option<u32> {
+        self.last_episode
+    }
+
+    /// Rows in the file.
+    pub fn rows(&self) -> usize {
+        self.successes.len()
+    }
+
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+    pub fn episodes_csv(&self) -> PathBuf {
+        self.root.join(EPISODES)
+    }
+    pub fn config_yaml(&self) -> PathBuf {
+        self.root.join(CONFIG)
+    }
+    pub fn checkpoints_dir(&self) -> PathBuf {
+        self.root.join(CHECKPOINTS)
+    }
+    pub fn plots_dir(&self) -> PathBuf {
+        self.root.join(PLOTS)
+    }
+    pub fn summary_json(&self) -> PathBuf {
+        self.root.join(SUMMARY)
+    }
+    pub fn eval_path_csv(&self) -> PathBuf {
+        self.root.join(EVAL_PATH)
+    }
+    pub fn world_json(&self) -> PathBuf {
+        self.root.join(WORLD)
+    }
+
+    /// Writes `summary.json` (atomically: temp file + rename).
+    pub fn write_summary(&self, s: &RunSummary) -> Result<(), ReportError> {
+        write_json(&self.summary_json(), s)
+    }
+
+    /// Writes `eval_path.csv` (atomically).
+    pub fn write_eval_path(&self, p: &PathRecord) -> Result<(), ReportError> {
+        write_atomic(&self.eval_path_csv(), p.to_csv().as_bytes())
+    }
+
+    /// Writes `world_2d.json` (atomically).
+    pub fn write_world(&self, w: &WorldMap2d) -> Result<(), ReportError> {
+        write_json(&self.world_json(), w)
+    }
+}
+
+/// Read-only access to the files of a run directory (finished, running or
+/// killed), for `pd_report`.
+#[derive(Debug, Clone)]
+pub struct RunFiles {
+    pub root: PathBuf,
+}
+
+impl RunFiles {
+    pub fn new(root: impl Into<PathBuf>) -> Self {
+        Self { root: root.into() }
+    }
+    /// All complete rows (a torn last line is skipped).
+    pub fn episodes(&self) -> Result<Vec<EpisodeRecord>, ReportError> {
+        read_episodes(&self.root.join(EPISODES))
+    }
+    /// `config.yaml` as a generic YAML value.
+    pub fn config(&self) -> Result<serde_yaml_ng::Value, ReportError> {
+        let p = self.root.join(CONFIG);
+        let text = fs::read_to_string(&p).map_err(|e| ReportError::io(&p, e))?;
+        serde_yaml_ng::from_str(&text).map_err(|source| ReportError::Yaml { path: p, source })
+    }
+    /// `eval_path.csv`, `None` when the file does not exist.
+    pub fn eval_path(&self) -> Result<Option<PathRecord>, ReportError> {
+        let p = self.root.join(EVAL_PATH);
+        if !p.exists() {
+            return Ok(None);
+        }
+        let text = fs::read_to_string(&p).map_err(|e| ReportError::io(&p, e))?;
+        PathRecord::from_csv(&text)
+            .map(Some)
+            .map_err(|(line, message)| ReportError::Csv {
+                path: p,
+                line,
+                message,
+            })
+    }
+    /// `world_2d.json`, `None` when the file does not exist.
+    pub fn world(&self) -> Result<Option<WorldMap2d>, ReportError> {
+        read_json_opt(&self.root.join(WORLD))
+    }
+    /// `summary.json`, `None` when the file does not exist.
+    pub fn summary(&self) -> Result<Option<RunSummary>, ReportError> {
+        read_json_opt(&self.root.join(SUMMARY))
+    }
+    pub fn plots_dir(&self) -> PathBuf {
+        self.root.join(PLOTS)
+    }
+    pub fn summary_json(&self) -> PathBuf {
+        self.root.join(SUMMARY)
+    }
+}
+
+/// Reads every complete row of an `episodes.csv`; a torn last line (no
+/// newline) is skipped, any other bad line is an error naming it.
+pub fn read_episodes(path: &Path) -> Result<Vec<EpisodeRecord>, ReportError> {
+    let bytes = fs::read(path).map_err(|e| ReportError::io(path, e))?;
+    scan_rows(path, &bytes, Some(u32::MAX)).map(|s| s.rows)
+}
+
+struct Scan {
+    rows: Vec<EpisodeRecord>,
+    /// Bytes of the file to keep (header + kept rows).
+    keep_bytes: usize,
+}
+
+/// Walks the file's lines. Keeps complete rows with `episode <= cut`
+/// (`None` = keep nothing), stops at the first row past the cut or at a torn
+/// final line.
+fn scan_rows(path: &Path, bytes: &[u8], cut: Option<u32>) -> Result<Scan, ReportError> {
+    let csv_err = |line: usize, message: String| ReportError::Csv {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    // Work on bytes and decode per line: a torn write may end the file in
+    // the middle of anything.
+    let mut pos = 0usize;
+    let mut line_no = 0usize;
+    let mut rows: Vec<EpisodeRecord> = Vec::new();
+    let mut keep = 0usize;
+    let header = episode_header();
+    while pos < bytes.len() {
+        line_no += 1;
+        let (end, complete) = match bytes[pos..].iter().position(|&b| b == b'\n') {
+            Some(i) => (pos + i, true),
+            None => (bytes.len(), false),
+        };
+        let line = String::from_utf8_lossy(&bytes[pos..end]);
+        let next = if complete { end + 1 } else { end };
+        if line_no == 1 {
+            if !complete || line.trim_end_matches('\r') != header {
+                return Err(csv_err(1, format!("header is not '{header}'")));
+            }
+            keep = next;
+            pos = next;
+            continue;
+        }
+        if !complete {
+            break; // torn final line
+        }
+        // Everything after the checkpointed row is dropped unread.
+        let reached = match cut {
+            None => true,
+            Some(c) => rows.last().is_some_and(|r| r.episode >= c),
+        };
+        if reached {
+            break;
+        }
+        if line.trim().is_empty() {
+            return Err(csv_err(line_no, "empty line inside the file".into()));
+        }
+        let rec = EpisodeRecord::from_csv_line(&line).map_err(|m| csv_err(line_no, m))?;
+        if let Some(prev) = rows.last() {
+            if rec.episode <= prev.episode {
+                return Err(ReportError::EpisodeOrder {
+                    path: path.to_path_buf(),
+                    line: line_no,
+                    previous: prev.episode,
+                    episode: rec.episode,
+                });
+            }
+        }
+        match cut {
+            Some(c) if rec.episode <= c => {
+                rows.push(rec);
+                keep = next;
+            }
+            _ => break,
+        }
+        pos = next;
+    }
+    if line_no == 0 {
+        return Err(csv_err(1, "empty file (no header)".into()));
+    }
+    Ok(Scan {
+        rows,
+        keep_bytes: keep,
+    })
+}
+
+fn open_append(path: &Path) -> Result<File, ReportError> {
+    OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(|e| ReportError::io(path, e))
+}
+
+/// Writes a file through a temporary sibling and a rename, so readers never
+/// see half a file.
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    let mut f = File::create(&tmp).map_err(|e| ReportError::io(&tmp, e))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .map_err(|e| ReportError::io(&tmp, e))?;
+    fs::rename(&tmp, path).map_err(|e| ReportError::io(path, e))
+}
+
+pub(crate) fn write_json(path: &Path, value: &impl Serialize) -> Result<(), ReportError> {
+    let text = serde_json::to_string_pretty(value).map_err(|source| ReportError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_atomic(path, format!("{text}\n").as_bytes())
+}
+
+pub(crate) fn read_json_opt<T: DeserializeOwned>(path: &Path) -> Result<Option<T>, ReportError> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = fs::read_to_string(path).map_err(|e| ReportError::io(path, e))?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|source| ReportError::Json {
+            path: path.to_path_buf(),
+            source,
+        })
+}
+
+/// A fresh, empty directory under the system temp dir for a test.
+#[cfg(test)]
+pub(crate) fn test_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("pd_report_{}_{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display())).unwrap();
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::episode::Outcome;
+
+    fn ep(episode: u32, outcome: Outcome) -> EpisodeRecord {
+        EpisodeRecord {
+            episode,
+            steps: 100 + episode,
+            episode_return: episode as f64 * 0.5 - 3.0,
+            outcome,
+            epsilon: 1.0 / episode as f64,
+            mean_loss: (episode > 1).then(|| 0.1 * episode as f64),
+            wall_time_s: 0.2,
+            env_steps_per_s: 500.0,
+            success_rate_rolling: -1.0, // overwritten by the run dir
+        }
+    }
+
+    fn outcome(i: u32) -> Outcome {
+        if i % 3 == 0 {
+            Outcome::Collision
+        } else {
+            Outcome::Goal
+        }
+    }
+
+    #[test]
+    fn layout_and_rolling_rate() {
+        let root = test_dir("layout");
+        let cfg = serde_json::json!({"algorithm": "dqn", "seed": 1});
+        let mut run = RunDir::create(&root, &cfg)
+            .unwrap()
+            .with_options(RunDirOptions {
+                rolling_window: 2,
+                sync_each_row: true,
+            });
+        assert!(run.checkpoints_dir().is_dir() && run.plots_dir().is_dir());
+        let written = run.append_episode(ep(1, Outcome::Goal)).unwrap();
+        assert_eq!(written.success_rate_rolling, 1.0);
+        let written = run.append_episode(ep(2, Outcome::Timeout)).unwrap();
+        assert_eq!(written.success_rate_rolling, 0.5);
+        let written = run.append_episode(ep(3, Outcome::Collision)).unwrap();
+        assert_eq!(written.success_rate_rolling, 0.0);
+        // episode numbers must increase
+        assert!(matches!(
+            run.append_episode(ep(3, Outcome::Goal)),
+            Err(ReportError::EpisodeOrder { previous: 3, episode: 3, .. })
+        ));
+        let files = RunFiles::new(&root);
+        let rows = files.episodes().unwrap();
+        assert_eq!(rows.len(), 3);
+        assert_eq!(rows[2], written);
+        let text = fs::read_to_string(run.episodes_csv()).unwrap();
+        assert!(text.starts_with(
+            "episode,steps,return,outcome,epsilon,mean_loss,wall_time_s,env_steps_per_s,success_rate_rolling\n1,101,-2.5,goal,1,,0.2,500,1\n"
+        ), "{text}");
+        assert_eq!(files.config().unwrap()["algorithm"].as_str(), Some("dqn"));
+        // a second create would clobber the rows
+        assert!(matches!(
+            RunDir::create(&root, &cfg),
+            Err(ReportError::RunExists { rows: 3, .. })
+        ));
+    }
+
+    #[test]
+    fn resume_drops_torn_line_and_rows_after_the_checkpoint() {
+        let root = test_dir("resume");
+        let mut run = RunDir::create(&root, &"cfg").unwrap();
+        let mut expected = Vec::new();
+        for i in 1..=8 {
+            let r = run.append_episode(ep(i, outcome(i))).unwrap();
+            expected.push(r);
+        }
+        drop(run);
+        // a kill in the middle of writing row 9: half a line, no newline
+        let csv = root.join(EPISODES);
+        let row9 = ep(9, Outcome::Goal).to_csv_line();
+        let mut f = OpenOptions::new().append(true).open(&csv).unwrap();
+        f.write_all(&row9.as_bytes()[..row9.len() / 2]).unwrap();
+        drop(f);
+        // the last checkpoint holds episode 6: rows 7 and 8 must go too
+        let mut run = RunDir::open_for_resume(&root, Some(6)).unwrap();
+        assert_eq!(run.last_episode(), Some(6));
+        assert_eq!(read_episodes(&csv).unwrap(), expected[..6].to_vec());
+        // the re-run episodes 7.. follow without duplicates; the rolling
+        // rate continues from the kept rows (default window 50)
+        for i in 7..=10 {
+            let r = run.append_episode(ep(i, outcome(i))).unwrap();
+            let wins = (1..=i).filter(|&k| outcome(k).is_success()).count();
+            assert_eq!(r.success_rate_rolling, wins as f64 / i as f64);
+        }
+        let rows = read_episodes(&csv).unwrap();
+        let numbers: Vec<u32> = rows.iter().map(|r| r.episode).collect();
+        assert_eq!(numbers, (1..=10).collect::<Vec<_>>());
+        assert_eq!(rows[..6], expected[..6]);
+        // the file is whole lines only
+        let text = fs::read_to_string(&csv).unwrap();
+        assert!(text.ends_with('\n'));
+        assert_eq!(text.lines().count(), 11);
+    }
+
+    #[test]
+    fn resume_edge_cases() {
+        let root = test_dir("resume_edges");
+        let mut run = RunDir::create(&root, &"cfg").unwrap();
+        for i in 1..=3 {
+            run.append_episode(ep(i, Outcome::Goal)).unwrap();
+        }
+        drop(run);
+        let csv = root.join(EPISODES);
+        // a checkpoint newer than the rows: an episode would be lost
+        assert!(matches!(
+            RunDir::open_for_resume(&root, Some(5)),
+            Err(ReportError::MissingRows { checkpoint: 5, last_row: Some(3), .. })
+        ));
+        // the failed attempt must not have changed the file
+        assert_eq!(read_episodes(&csv).unwrap().len(), 3);
+        // a torn line only: the checkpoint at the last whole row keeps all
+        let mut f = OpenOptions::new().append(true).open(&csv).unwrap();
+        f.write_all(b"4,1").unwrap();
+        drop(f);
+        let run = RunDir::open_for_resume(&root, Some(3)).unwrap();
+        assert_eq!(run.rows(), 3);
+        drop(run);
+        // no checkpoint yet: start over with the header only
+        let run = RunDir::open_for_resume(&root, None).unwrap();
+        assert_eq!(run.last_episode(), None);
+        assert_eq!(
+            fs::read_to_string(&csv).unwrap(),
+            format!("{}\n", episode_header())
+        );
+        // a corrupt complete row after the checkpointed row is dropped unread
+        fs::write(&csv, format!("{}\n1,1,1,goal,1,,1,1,1\nbad row\n", episode_header())).unwrap();
+        assert_eq!(RunDir::open_for_resume(&root, Some(1)).unwrap().rows(), 1);
+        // ... but one before the cut is an error naming the line
+        fs::write(&csv, format!("{}\n1,1,1,goal,1,,1,1,1\nbad row\n", episode_header())).unwrap();
+        match RunDir::open_for_resume(&root, Some(2)) {
+            Err(ReportError::Csv { line: 3, .. }) => {}
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn side_files_round_trip() {
+        use crate::model::Pose2;
+        use crate::report::world_map::{Obstacle2d, WorldMap2d};
+        let root = test_dir("side_files");
+        let run = RunDir::create(&root, &"cfg").unwrap();
+        let p = PathRecord {
+            poses: vec![Pose2::new(1.0, 2.0, 0.5)],
+            outcome: Some(Outcome::Timeout),
+        };
+        run.write_eval_path(&p).unwrap();
+        let w = WorldMap2d {
+            name: "discrete".into(),
+            obstacles: vec![Obstacle2d::rect([0.0, 0.0], [1.0, 1.0])],
+            ..WorldMap2d::default()
+        };
+        run.write_world(&w).unwrap();
+        let s = RunSummary {
+            episodes: 4,
+            ..RunSummary::default()
+        };
+        run.write_summary(&s).unwrap();
+        let files = RunFiles::new(&root);
+        assert_eq!(files.eval_path().unwrap(), Some(p));
+        assert_eq!(files.world().unwrap(), Some(w));
+        assert_eq!(files.summary().unwrap(), Some(s));
+        assert!(!root.join("summary.json.tmp").exists());
+        assert_eq!(RunFiles::new(root.join("nope")).summary().unwrap(), None);
+    }
+}

@@ -1,0 +1,322 @@
+//! `RUN/summary.json`: the numbers of one run.
+
+use super::episode::{EpisodeRecord, Outcome};
+use super::error::ReportError;
+use super::metrics::{
+    convergence_index, smoothness, success_rate_last, ConvergenceOptions, MIN_SEGMENT_M,
+};
+use super::path_record::PathRecord;
+use super::run_dir::RunFiles;
+use super::shortest_path::{shortest_path, PlannerOptions, ShortestPath};
+use serde::{Deserialize, Serialize};
+
+/// Episodes in the summary's success rate and mean return (the issue's
+/// "success rate over the last 50 episodes").
+pub const LAST_N: usize = 50;
+
+/// What run this is: the keys tables group by.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RunMeta {
+    /// World name (`discrete`, `u_shape`, `mixed1`, `mixed2`, ...).
+    pub world: String,
+    /// Algorithm key (`pro_dueling`, `dqn`, `dueling`, `per`).
+    pub algorithm: String,
+    pub seed: Option<u64>,
+}
+
+impl RunMeta {
+    /// Finds `world`, `algorithm` and `seed` in a resolved configuration:
+    /// the first key of that name in a breadth-first walk of the mappings
+    /// (so `algorithm: dqn` at the top or `task: {world: ...}` both work).
+    /// A world given as a file path is reduced to its file stem.
+    pub fn from_config(cfg: &serde_yaml_ng::Value) -> Self {
+        let world = find_key(cfg, "world")
+            .and_then(|v| v.as_str().map(str::to_string))
+            .map(|w| {
+                std::path::Path::new(&w)
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or(w)
+            })
+            .unwrap_or_default();
+        let algorithm = find_key(cfg, "algorithm")
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default();
+        let seed = find_key(cfg, "seed").and_then(|v| v.as_u64());
+        Self {
+            world,
+            algorithm,
+            seed,
+        }
+    }
+}
+
+fn find_key<'a>(v: &'a serde_yaml_ng::Value, key: &str) -> Option<&'a serde_yaml_ng::Value> {
+    let mut queue = std::collections::VecDeque::from([v]);
+    while let Some(v) = queue.pop_front() {
+        if let Some(m) = v.as_mapping() {
+            if let Some(found) = m.get(key) {
+                return Some(found);
+            }
+            queue.extend(m.values());
+        }
+    }
+    None
+}
+
+/// The greedy evaluation path of the trained model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GreedySummary {
+    pub outcome: Option<Outcome>,
+    /// Control steps driven.
+    pub steps: usize,
+    /// Path length, metres.
+    pub metres: f64,
+    /// Total absolute heading change, radians (metrics module docs).
+    pub total_turning_rad: f64,
+    /// `total_turning_rad / metres`, rad/m.
+    pub turning_per_metre: f64,
+}
+
+impl GreedySummary {
+    pub fn of(path: &PathRecord) -> Self {
+        let s = smoothness(&path.points(), MIN_SEGMENT_M);
+        Self {
+            outcome: path.outcome,
+            steps: path.steps(),
+            metres: s.length_m,
+            total_turning_rad: s.total_turning_rad,
+            turning_per_metre: s.turning_per_metre,
+        }
+    }
+
+    /// `true` when the path is known to have reached the goal.
+    pub fn reached_goal(&self) -> bool {
+        self.outcome == Some(Outcome::Goal)
+    }
+}
+
+/// The shortest-path lower bound of the run's task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BoundSummary {
+    /// <= the true shortest collision-free length, metres.
+    pub lower_m: f64,
+    /// >= the true length (a collision-free path), metres.
+    pub upper_m: Option<f64>,
+    /// Lower bound on the control steps of a successful episode.
+    pub min_steps: u32,
+    pub inflation_radius: f64,
+    pub goal_tolerance: f64,
+}
+
+impl From<&ShortestPath> for BoundSummary {
+    fn from(s: &ShortestPath) -> Self {
+        Self {
+            lower_m: s.lower_m,
+            upper_m: s.upper_m,
+            min_steps: s.min_steps,
+            inflation_radius: s.options.inflation_radius,
+            goal_tolerance: s.options.goal_tolerance,
+        }
+    }
+}
+
+/// Contents of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RunSummary {
+    #[serde(flatten)]
+    pub meta: RunMeta,
+    /// Finished episodes.
+    pub episodes: usize,
+    /// Goal fraction over the last [`LAST_N`] episodes.
+    pub success_rate_last_50: Option<f64>,
+    /// Mean return over the last [`LAST_N`] episodes.
+    pub mean_return_last_50: Option<f64>,
+    /// Episode number of convergence (metrics module docs), `None` if never.
+    pub convergence_episode: Option<u32>,
+    /// The window and fraction used for `convergence_episode`.
+    pub convergence: ConvergenceOptions,
+    pub greedy: Option<GreedySummary>,
+    pub shortest_path: Option<BoundSummary>,
+    /// Why the bound is missing, when it is.
+    pub shortest_path_error: Option<String>,
+    /// Sum of the episodes' wall times, seconds.
+    pub wall_time_s: f64,
+    /// Sum of the episodes' steps.
+    pub env_steps: u64,
+    /// `env_steps / wall_time_s`.
+    pub env_steps_per_s: Option<f64>,
+}
+
+impl RunSummary {
+    /// Computes every field from the run's records.
+    pub fn compute(
+        meta: RunMeta,
+        episodes: &[EpisodeRecord],
+        convergence: ConvergenceOptions,
+        eval: Option<&PathRecord>,
+        bound: Option<&ShortestPath>,
+    ) -> Self {
+        let successes: Vec<bool> = episodes.iter().map(|e| e.outcome.is_success()).collect();
+        let tail = &episodes[episodes.len().saturating_sub(LAST_N)..];
+        let wall: f64 = episodes.iter().map(|e| e.wall_time_s).sum();
+        let steps: u64 = episodes.iter().map(|e| e.steps as u64).sum();
+        Self {
+            meta,
+            episodes: episodes.len(),
+            success_rate_last_50: success_rate_last(&successes, LAST_N),
+            mean_return_last_50: (!tail.is_empty())
+                .then(|| tail.iter().map(|e| e.episode_return).sum::<f64>() / tail.len() as f64),
+            convergence_episode: convergence_index(&successes, convergence)
+                .map(|i| episodes[i].episode),
+            convergence,
+            greedy: eval.map(GreedySummary::of),
+            shortest_path: bound.map(BoundSummary::from),
+            shortest_path_error: None,
+            wall_time_s: wall,
+            env_steps: steps,
+            env_steps_per_s: (wall > 0.0).then(|| steps as f64 / wall),
+        }
+    }
+}
+
+/// Reads a run directory and computes its summary: episodes from the CSV,
+/// the greedy path from `eval_path.csv`, the lower bound planned over
+/// `world_2d.json` (inflated by its `robot_radius`, to within its
+/// `goal_tolerance`), meta from `world_2d.json`'s name and `config.yaml`.
+/// Missing optional files leave their fields empty; a failed plan is noted
+/// in `shortest_path_error`.
+pub fn summarize_run(
+    files: &RunFiles,
+    convergence: ConvergenceOptions,
+    planner: &PlannerOptions,
+) -> Result<RunSummary, ReportError> {
+    let episodes = files.episodes()?;
+    let mut meta = match files.config() {
+        Ok(cfg) => RunMeta::from_config(&cfg),
+        Err(ReportError::Io { .. }) => RunMeta::default(),
+        Err(e) => return Err(e),
+    };
+    let eval = files.eval_path()?;
+    let world = files.world()?;
+    let mut bound_err = None;
+    let bound = match &world {
+        Some(w) => {
+            if !w.name.is_empty() {
+                meta.world = w.name.clone();
+            }
+            let opts = PlannerOptions {
+                inflation_radius: w.robot_radius,
+                goal_tolerance: w.goal_tolerance,
+                ..planner.clone()
+            };
+            match shortest_path(&w.obstacles, [w.start.x, w.start.y], w.goal, &opts) {
+                Ok(s) => Some(s),
+                Err(e) => {
+                    bound_err = Some(e.to_string());
+                    None
+                }
+            }
+        }
+        None => {
+            bound_err = Some("no world_2d.json in the run directory".into());
+            None
+        }
+    };
+    let mut s = RunSummary::compute(meta, &episodes, convergence, eval.as_ref(), bound.as_ref());
+    s.shortest_path_error = bound_err;
+    Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Pose2;
+
+    fn ep(episode: u32, outcome: Outcome, ret: f64) -> EpisodeRecord {
+        EpisodeRecord {
+            episode,
+            steps: 10,
+            episode_return: ret,
+            outcome,
+            epsilon: 0.5,
+            mean_loss: None,
+            wall_time_s: 0.5,
+            env_steps_per_s: 20.0,
+            success_rate_rolling: 0.0,
+        }
+    }
+
+    #[test]
+    fn compute_by_hand() {
+        // 60 episodes numbered from 1: failures up to 30, then successes
+        let eps: Vec<EpisodeRecord> = (1..=60)
+            .map(|i| {
+                if i > 30 {
+                    ep(i, Outcome::Goal, 10.0)
+                } else {
+                    ep(i, Outcome::Collision, -10.0)
+                }
+            })
+            .collect();
+        let path = PathRecord {
+            poses: vec![
+                Pose2::new(0.0, 0.0, 0.0),
+                Pose2::new(3.0, 0.0, 0.0),
+                Pose2::new(3.0, 4.0, 0.0),
+            ],
+            outcome: Some(Outcome::Goal),
+        };
+        let s = RunSummary::compute(
+            RunMeta::default(),
+            &eps,
+            ConvergenceOptions::default(),
+            Some(&path),
+            None,
+        );
+        assert_eq!(s.episodes, 60);
+        // last 50 = episodes 11..=60: 30 successes
+        assert_eq!(s.success_rate_last_50, Some(0.6));
+        assert_eq!(s.mean_return_last_50, Some((30.0 * 10.0 - 20.0 * 10.0) / 50.0));
+        // 18 of 20 first reached by the window 29..=48 (episodes 31..48 win)
+        assert_eq!(s.convergence_episode, Some(29));
+        let g = s.greedy.unwrap();
+        assert_eq!((g.steps, g.metres), (2, 7.0));
+        assert!((g.total_turning_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(s.wall_time_s, 30.0);
+        assert_eq!(s.env_steps, 600);
+        assert_eq!(s.env_steps_per_s, Some(20.0));
+    }
+
+    #[test]
+    fn meta_is_found_anywhere_in_the_config() {
+        let cfg: serde_yaml_ng::Value = serde_yaml_ng::from_str(
+            "agent:\n  algorithm: dqn\n  lr: 0.0001\ntask:\n  world: worlds/mixed1.world\nseed: 3\n",
+        )
+        .unwrap();
+        let m = RunMeta::from_config(&cfg);
+        assert_eq!(m.world, "mixed1");
+        assert_eq!(m.algorithm, "dqn");
+        assert_eq!(m.seed, Some(3));
+        let empty = RunMeta::from_config(&serde_yaml_ng::Value::Null);
+        assert_eq!(empty, RunMeta::default());
+    }
+
+    #[test]
+    fn json_is_flat_and_round_trips() {
+        let s = RunSummary {
+            meta: RunMeta {
+                world: "u_shape".into(),
+                algorithm: "pro_dueling".into(),
+                seed: Some(1),
+            },
+            episodes: 3,
+            ..RunSummary::default()
+        };
+        let text = serde_json::to_string(&s).unwrap();
+        assert!(text.contains(r#""world":"u_shape""#), "{text}");
+        assert_eq!(serde_json::from_str::<RunSummary>(&text).unwrap(), s);
+    }
+}
