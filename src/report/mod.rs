@@ -5,6 +5,7 @@ pub mod episode;
 pub mod error;
 pub mod metrics;
 pub mod paper;
+pub mod plot;
 pub mod path_record;
 pub mod run_dir;
 pub mod shortest_path;

@@ -429,13 +429,41 @@ pub(crate) fn read_json_opt<T: DeserializeOwned>(path: &Path) -> Result<Option<T
         })
 }
 
-/// A fresh, empty directory under the system temp dir for a test.
+/// A fresh, empty directory under the system temp dir for a test; removed
+/// when the test passes, kept for inspection when it fails.
 #[cfg(test)]
-pub(crate) fn test_dir(name: &str) -> PathBuf {
+pub(crate) struct TestDir(PathBuf);
+
+#[cfg(test)]
+pub(crate) fn test_dir(name: &str) -> TestDir {
     let d = std::env::temp_dir().join(format!("pd_report_{}_{name}", std::process::id()));
     let _ = fs::remove_dir_all(&d);
     fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display())).unwrap();
-    d
+    TestDir(d)
+}
+
+#[cfg(test)]
+impl std::ops::Deref for TestDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+#[cfg(test)]
+impl AsRef<Path> for TestDir {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+#[cfg(test)]
+impl Drop for TestDir {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = fs::remove_dir_all(&self.0);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -487,7 +515,7 @@ mod tests {
             run.append_episode(ep(3, Outcome::Goal)),
             Err(ReportError::EpisodeOrder { previous: 3, episode: 3, .. })
         ));
-        let files = RunFiles::new(&root);
+        let files = RunFiles::new(root.to_path_buf());
         let rows = files.episodes().unwrap();
         assert_eq!(rows.len(), 3);
         assert_eq!(rows[2], written);
@@ -603,7 +631,7 @@ mod tests {
             ..RunSummary::default()
         };
         run.write_summary(&s).unwrap();
-        let files = RunFiles::new(&root);
+        let files = RunFiles::new(root.to_path_buf());
         assert_eq!(files.eval_path().unwrap(), Some(p));
         assert_eq!(files.world().unwrap(), Some(w));
         assert_eq!(files.summary().unwrap(), Some(s));
