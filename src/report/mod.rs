@@ -3,13 +3,16 @@
 //! files out. Definitions of every metric are in `docs/report.md`.
 pub mod episode;
 pub mod error;
+pub mod figures;
 pub mod metrics;
 pub mod paper;
 pub mod plot;
 pub mod path_record;
+pub mod run_data;
 pub mod run_dir;
 pub mod shortest_path;
 pub mod summary;
+pub mod table;
 pub mod world_map;
 
 pub use episode::{EpisodeRecord, Outcome, EPISODE_COLUMNS};
@@ -18,5 +21,8 @@ pub use metrics::{ConvergenceOptions, MeanSd, Smoothness};
 pub use path_record::PathRecord;
 pub use run_dir::{read_episodes, RunDir, RunDirOptions, RunFiles};
 pub use shortest_path::{shortest_path, PlannerOptions, ShortestPath};
-pub use summary::{summarize_run, BoundSummary, GreedySummary, RunMeta, RunSummary};
+pub use figures::{write_figures, FigureOptions};
+pub use run_data::{finish_run, LoadedRun, ReportOptions};
+pub use summary::{BoundSummary, GreedySummary, RunMeta, RunSummary};
+pub use table::{markdown_tables, steps_table};
 pub use world_map::{Obstacle2d, WorldMap2d};

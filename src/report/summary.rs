@@ -1,13 +1,11 @@
 //! `RUN/summary.json`: the numbers of one run.
 
 use super::episode::{EpisodeRecord, Outcome};
-use super::error::ReportError;
 use super::metrics::{
     convergence_index, smoothness, success_rate_last, ConvergenceOptions, MIN_SEGMENT_M,
 };
 use super::path_record::PathRecord;
-use super::run_dir::RunFiles;
-use super::shortest_path::{shortest_path, PlannerOptions, ShortestPath};
+use super::shortest_path::ShortestPath;
 use serde::{Deserialize, Serialize};
 
 /// Episodes in the summary's success rate and mean return (the issue's
@@ -180,54 +178,6 @@ impl RunSummary {
             env_steps_per_s: (wall > 0.0).then(|| steps as f64 / wall),
         }
     }
-}
-
-/// Reads a run directory and computes its summary: episodes from the CSV,
-/// the greedy path from `eval_path.csv`, the lower bound planned over
-/// `world_2d.json` (inflated by its `robot_radius`, to within its
-/// `goal_tolerance`), meta from `world_2d.json`'s name and `config.yaml`.
-/// Missing optional files leave their fields empty; a failed plan is noted
-/// in `shortest_path_error`.
-pub fn summarize_run(
-    files: &RunFiles,
-    convergence: ConvergenceOptions,
-    planner: &PlannerOptions,
-) -> Result<RunSummary, ReportError> {
-    let episodes = files.episodes()?;
-    let mut meta = match files.config() {
-        Ok(cfg) => RunMeta::from_config(&cfg),
-        Err(ReportError::Io { .. }) => RunMeta::default(),
-        Err(e) => return Err(e),
-    };
-    let eval = files.eval_path()?;
-    let world = files.world()?;
-    let mut bound_err = None;
-    let bound = match &world {
-        Some(w) => {
-            if !w.name.is_empty() {
-                meta.world = w.name.clone();
-            }
-            let opts = PlannerOptions {
-                inflation_radius: w.robot_radius,
-                goal_tolerance: w.goal_tolerance,
-                ..planner.clone()
-            };
-            match shortest_path(&w.obstacles, [w.start.x, w.start.y], w.goal, &opts) {
-                Ok(s) => Some(s),
-                Err(e) => {
-                    bound_err = Some(e.to_string());
-                    None
-                }
-            }
-        }
-        None => {
-            bound_err = Some("no world_2d.json in the run directory".into());
-            None
-        }
-    };
-    let mut s = RunSummary::compute(meta, &episodes, convergence, eval.as_ref(), bound.as_ref());
-    s.shortest_path_error = bound_err;
-    Ok(s)
 }
 
 #[cfg(test)]

@@ -70,22 +70,35 @@ pub fn plot_curves(
     size: PlotSize,
 ) -> Result<(), ReportError> {
     let err = plot_err(path);
-    let aggs: Vec<Vec<MeanSd>> = sets.iter().map(|s| aggregate(&s.runs)).collect();
-    let len = aggs.iter().map(Vec::len).max().unwrap_or(0);
+    let ma = spec.moving_average.max(1);
+    // Thin line: per-episode mean over seeds. Thick line and band: mean and
+    // sd over seeds of each seed's own moving average, so the band shows
+    // the spread between seeds rather than episode-to-episode noise.
+    let raw: Vec<Vec<MeanSd>> = sets.iter().map(|s| aggregate(&s.runs)).collect();
+    let smooth: Vec<Vec<MeanSd>> = sets
+        .iter()
+        .map(|s| {
+            let runs: Vec<Vec<f64>> = s.runs.iter().map(|r| rolling_mean(r, ma)).collect();
+            aggregate(&runs)
+        })
+        .collect();
+    let len = raw.iter().map(Vec::len).max().unwrap_or(0);
     if len == 0 {
         return Err(ReportError::invalid(
             path.display().to_string(),
             "no data to plot (every run is empty)",
         ));
     }
-    let ma = spec.moving_average.max(1);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for a in &aggs {
-        for m in a {
-            let sd = m.sd.unwrap_or(0.0);
-            lo = lo.min(m.mean - sd);
-            hi = hi.max(m.mean + sd);
-        }
+    // The raw band is not drawn, so only the raw means count for the range.
+    for m in raw.iter().flatten() {
+        lo = lo.min(m.mean);
+        hi = hi.max(m.mean);
+    }
+    for m in smooth.iter().flatten() {
+        let sd = m.sd.unwrap_or(0.0);
+        lo = lo.min(m.mean - sd);
+        hi = hi.max(m.mean + sd);
     }
     let (y0, y1) = spec.y_range.unwrap_or_else(|| {
         let pad = ((hi - lo) * 0.05).max(1e-6);
@@ -95,14 +108,14 @@ pub fn plot_curves(
     let x1 = x0 + (len.max(2) - 1) as f64;
 
     let mut legend = Vec::new();
-    for (s, a) in sets.iter().zip(&aggs) {
+    for (s, a) in sets.iter().zip(&smooth) {
         let c = palette(s.color);
         let n = s.runs.iter().filter(|r| !r.is_empty()).count();
         let seeds = if n == 1 { "1 run".to_string() } else { format!("mean of {n} seeds") };
         if ma > 1 {
             legend.push((
                 Swatch::Line { color: c.to_rgba(), width: 3 },
-                format!("{}: moving average ({ma})", s.label),
+                format!("{}: moving average of {ma}", s.label),
             ));
             legend.push((
                 Swatch::Line { color: c.mix(0.45), width: 1 },
@@ -142,32 +155,37 @@ pub fn plot_curves(
         .draw()
         .map_err(&err)?;
 
-    for (s, a) in sets.iter().zip(&aggs) {
+    let clamp = |v: f64| v.clamp(y0, y1);
+    for ((s, r), a) in sets.iter().zip(&raw).zip(&smooth) {
         let c = palette(s.color);
         let xs = |i: usize| x0 + i as f64;
         if a.iter().any(|m| m.sd.is_some()) {
-            let mut band: Vec<(f64, f64)> =
-                a.iter().enumerate().map(|(i, m)| (xs(i), m.mean + m.sd.unwrap_or(0.0))).collect();
+            let mut band: Vec<(f64, f64)> = a
+                .iter()
+                .enumerate()
+                .map(|(i, m)| (xs(i), clamp(m.mean + m.sd.unwrap_or(0.0))))
+                .collect();
             band.extend(
-                a.iter().enumerate().rev().map(|(i, m)| (xs(i), m.mean - m.sd.unwrap_or(0.0))),
+                a.iter()
+                    .enumerate()
+                    .rev()
+                    .map(|(i, m)| (xs(i), clamp(m.mean - m.sd.unwrap_or(0.0)))),
             );
             chart
                 .draw_series(std::iter::once(Polygon::new(band, c.mix(0.2).filled())))
                 .map_err(&err)?;
         }
-        let means: Vec<f64> = a.iter().map(|m| m.mean).collect();
         if ma > 1 {
             chart
                 .draw_series(LineSeries::new(
-                    means.iter().enumerate().map(|(i, &m)| (xs(i), m)),
-                    c.mix(0.45).stroke_width(1),
+                    r.iter().enumerate().map(|(i, m)| (xs(i), m.mean)),
+                    c.mix(0.35).stroke_width(1),
                 ))
                 .map_err(&err)?;
         }
-        let smooth = rolling_mean(&means, ma);
         chart
             .draw_series(LineSeries::new(
-                smooth.iter().enumerate().map(|(i, &m)| (xs(i), m)),
+                a.iter().enumerate().map(|(i, m)| (xs(i), m.mean)),
                 c.stroke_width(3),
             ))
             .map_err(&err)?;
