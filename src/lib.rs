@@ -1,5 +1,6 @@
 //! pro_dueling: local path planning with Pro-Dueling DQN on ROS 1.
 pub mod bullet;
 pub mod model;
+pub mod report;
 pub mod rl;
 pub mod sim;
