@@ -1,2 +1,3 @@
 //! pro_dueling: local path planning with Pro-Dueling DQN on ROS 1.
 pub mod model;
+pub mod ros;

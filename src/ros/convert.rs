@@ -1,0 +1,269 @@
+//! Conversions between the core's plain types (nalgebra, [`Pose2`], seconds)
+//! and ROS messages. The one place where message fields are filled from, or
+//! read into, core values.
+
+use super::error::RosError;
+use crate::model::Pose2;
+use nalgebra::{Isometry3, Quaternion as NaQuaternion, Translation3, UnitQuaternion, Vector3};
+use rosrust_msg::geometry_msgs::{Point, Pose, Quaternion, Transform, Twist, Vector3 as MsgVector3};
+
+/// Simulated seconds -> ROS time, rounded to the nanosecond. Negative or
+/// non-finite values (which the simulator never produces) map to zero.
+pub fn time_from_secs(t: f64) -> rosrust::Time {
+    if !t.is_finite() || t <= 0.0 {
+        return rosrust::Time::default();
+    }
+    rosrust::Time::from_nanos((t * 1e9).round() as i64)
+}
+
+/// ROS time -> seconds.
+pub fn secs_from_time(t: rosrust::Time) -> f64 {
+    f64::from(t.sec) + f64::from(t.nsec) * 1e-9
+}
+
+/// Rotation about +z by `yaw` radians.
+pub fn quaternion_from_yaw(yaw: f64) -> Quaternion {
+    let half = 0.5 * yaw;
+    Quaternion {
+        x: 0.0,
+        y: 0.0,
+        z: half.sin(),
+        w: half.cos(),
+    }
+}
+
+/// A message quaternion as a unit quaternion, with Gazebo's leniency: one
+/// whose norm is (nearly) zero, which is what a default-constructed
+/// `geometry_msgs/Pose` holds, means "no rotation" (ignition's
+/// `Quaternion::Normalize` does the same); others are normalised.
+pub fn unit_quaternion(q: &Quaternion, field: &str) -> Result<UnitQuaternion<f64>, RosError> {
+    if ![q.x, q.y, q.z, q.w].iter().all(|v| v.is_finite()) {
+        return Err(RosError::BadMessage {
+            field: field.to_string(),
+            reason: format!("non-finite quaternion ({}, {}, {}, {})", q.x, q.y, q.z, q.w),
+        });
+    }
+    let raw = NaQuaternion::new(q.w, q.x, q.y, q.z);
+    if raw.norm() < 1e-6 {
+        return Ok(UnitQuaternion::identity());
+    }
+    Ok(UnitQuaternion::from_quaternion(raw))
+}
+
+/// Heading (rotation about +z) of a unit quaternion, in radians in (-pi, pi].
+pub fn yaw_of(q: &UnitQuaternion<f64>) -> f64 {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
+}
+
+/// A planar pose (z = 0) as a message pose.
+pub fn pose_from_pose2(p: Pose2) -> Pose {
+    Pose {
+        position: Point { x: p.x, y: p.y, z: 0.0 },
+        orientation: quaternion_from_yaw(p.yaw),
+    }
+}
+
+/// A rigid transform as a message pose.
+pub fn pose_from_isometry(iso: &Isometry3<f64>) -> Pose {
+    let t = &iso.translation.vector;
+    let q = &iso.rotation;
+    Pose {
+        position: Point { x: t.x, y: t.y, z: t.z },
+        orientation: Quaternion {
+            x: q.i,
+            y: q.j,
+            z: q.k,
+            w: q.w,
+        },
+    }
+}
+
+/// A message pose as a rigid transform; `field` names it in errors.
+pub fn isometry_from_pose(p: &Pose, field: &str) -> Result<Isometry3<f64>, RosError> {
+    let pos = &p.position;
+    if ![pos.x, pos.y, pos.z].iter().all(|v| v.is_finite()) {
+        return Err(RosError::BadMessage {
+            field: format!("{field}.position"),
+            reason: format!("non-finite position ({}, {}, {})", pos.x, pos.y, pos.z),
+        });
+    }
+    let rotation = unit_quaternion(&p.orientation, &format!("{field}.orientation"))?;
+    Ok(Isometry3::from_parts(
+        Translation3::new(pos.x, pos.y, pos.z),
+        rotation,
+    ))
+}
+
+/// The ground-plane part of a rigid transform: x, y and heading.
+pub fn pose2_from_isometry(iso: &Isometry3<f64>) -> Pose2 {
+    let t = &iso.translation.vector;
+    Pose2::new(t.x, t.y, yaw_of(&iso.rotation))
+}
+
+/// A planar pose as a rigid transform (z = 0).
+pub fn isometry_from_pose2(p: Pose2) -> Isometry3<f64> {
+    Isometry3::new(Vector3::new(p.x, p.y, 0.0), Vector3::new(0.0, 0.0, p.yaw))
+}
+
+/// A rigid transform as a tf transform.
+pub fn transform_from_isometry(iso: &Isometry3<f64>) -> Transform {
+    let p = pose_from_isometry(iso);
+    Transform {
+        translation: MsgVector3 {
+            x: p.position.x,
+            y: p.position.y,
+            z: p.position.z,
+        },
+        rotation: p.orientation,
+    }
+}
+
+/// A planar velocity as a message twist: `linear` along +x (m/s), `angular`
+/// about +z (rad/s).
+pub fn twist_from_planar(linear_x: f64, linear_y: f64, angular: f64) -> Twist {
+    Twist {
+        linear: MsgVector3 {
+            x: linear_x,
+            y: linear_y,
+            z: 0.0,
+        },
+        angular: MsgVector3 {
+            x: 0.0,
+            y: 0.0,
+            z: angular,
+        },
+    }
+}
+
+/// A body-frame planar velocity seen in the world frame: the linear part
+/// rotated by the heading `yaw` (the angular part about +z is the same).
+pub fn world_twist(yaw: f64, linear: f64, angular: f64) -> Twist {
+    twist_from_planar(linear * yaw.cos(), linear * yaw.sin(), angular)
+}
+
+/// Pose covariance of Gazebo's `libgazebo_ros_diff_drive.so`, row-major 6x6
+/// (x, y, z, roll, pitch, yaw): 1e-5 m^2 in x and y, 1e12 for the three
+/// unobserved coordinates, 1e-3 rad^2 in yaw. Source: gazebo_ros_pkgs,
+/// `gazebo_plugins/src/gazebo_ros_diff_drive.cpp`, `publishOdometry`. We put
+/// the same diagonal on the twist (Gazebo leaves it zero), so that
+/// filters that reject all-zero covariances accept our odometry.
+pub fn diff_drive_covariance() -> [f64; 36] {
+    let mut c = [0.0; 36];
+    c[0] = 1e-5;
+    c[7] = 1e-5;
+    c[14] = 1e12;
+    c[21] = 1e12;
+    c[28] = 1e12;
+    c[35] = 1e-3;
+    c
+}
+
+/// A range as the laser publishes it: NaN, negative and beyond-`range_max`
+/// readings become `+inf` ("no return", as Gazebo's ray sensor reports a
+/// ray that hits nothing), so the published scan never holds a NaN.
+pub fn laser_range(r: f32, range_max: f32) -> f32 {
+    if r.is_nan() || r < 0.0 || r > range_max {
+        f32::INFINITY
+    } else {
+        r
+    }
+}
+
+/// What the node makes of a `cmd_vel` twist: the diff-drive plugin reads
+/// `linear.x` and `angular.z` only. `None` when either is not finite (the
+/// simulator would ignore it too; the node warns).
+pub fn planar_command(t: &Twist) -> Option<(f64, f64)> {
+    let (v, w) = (t.linear.x, t.angular.z);
+    (v.is_finite() && w.is_finite()).then_some((v, w))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn time_rounds_to_the_nanosecond() {
+        let t = time_from_secs(0.2 * 100.0 - 1e-12);
+        assert_eq!((t.sec, t.nsec), (20, 0));
+        let t = time_from_secs(1.5);
+        assert_eq!((t.sec, t.nsec), (1, 500_000_000));
+        assert_eq!(time_from_secs(-3.0), rosrust::Time::default());
+        assert_eq!(time_from_secs(f64::NAN), rosrust::Time::default());
+        assert!((secs_from_time(time_from_secs(12.345_678_9)) - 12.345_678_9).abs() < 1e-9);
+    }
+
+    #[test]
+    fn yaw_round_trips_through_quaternions() {
+        for &yaw in &[0.0, 0.3, -1.2, PI - 1e-9, -PI + 1e-9, 2.5] {
+            let q = quaternion_from_yaw(yaw);
+            let u = unit_quaternion(&q, "q").unwrap();
+            assert!((yaw_of(&u) - yaw).abs() < 1e-9, "yaw {yaw}");
+        }
+    }
+
+    #[test]
+    fn zero_quaternion_means_identity_and_nan_is_refused() {
+        let zero = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 0.0 };
+        assert_eq!(unit_quaternion(&zero, "q").unwrap(), UnitQuaternion::identity());
+        let nan = Quaternion { x: f64::NAN, y: 0.0, z: 0.0, w: 1.0 };
+        let err = unit_quaternion(&nan, "pose.orientation").unwrap_err();
+        assert!(err.to_string().contains("pose.orientation"), "{err}");
+        // An unnormalised quaternion is normalised, not rejected.
+        let big = Quaternion { x: 0.0, y: 0.0, z: 2.0, w: 2.0 };
+        let u = unit_quaternion(&big, "q").unwrap();
+        assert!((yaw_of(&u) - PI / 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pose_and_isometry_agree() {
+        let iso = Isometry3::new(Vector3::new(1.0, -2.0, 0.5), Vector3::new(0.1, -0.2, 0.7));
+        let back = isometry_from_pose(&pose_from_isometry(&iso), "p").unwrap();
+        assert!((back.translation.vector - iso.translation.vector).norm() < 1e-12);
+        assert!(back.rotation.angle_to(&iso.rotation) < 1e-12);
+        let p2 = Pose2::new(0.5, 0.25, -0.8);
+        let q = pose2_from_isometry(&isometry_from_pose2(p2));
+        assert!((q.x - p2.x).abs() < 1e-12 && (q.y - p2.y).abs() < 1e-12);
+        assert!((q.yaw - p2.yaw).abs() < 1e-12);
+        let mut bad = pose_from_pose2(p2);
+        bad.position.y = f64::INFINITY;
+        assert!(isometry_from_pose(&bad, "initial_pose").is_err());
+    }
+
+    #[test]
+    fn world_twist_rotates_the_linear_part() {
+        let t = world_twist(PI / 2.0, 0.15, 0.75);
+        assert!(t.linear.x.abs() < 1e-12);
+        assert!((t.linear.y - 0.15).abs() < 1e-12);
+        assert_eq!(t.angular.z, 0.75);
+    }
+
+    #[test]
+    fn ranges_are_never_nan() {
+        assert_eq!(laser_range(f32::NAN, 3.5), f32::INFINITY);
+        assert_eq!(laser_range(4.0, 3.5), f32::INFINITY);
+        assert_eq!(laser_range(-0.1, 3.5), f32::INFINITY);
+        assert_eq!(laser_range(1.25, 3.5), 1.25);
+        assert_eq!(laser_range(f32::INFINITY, 3.5), f32::INFINITY);
+    }
+
+    #[test]
+    fn commands_keep_only_planar_finite_parts() {
+        let mut t = twist_from_planar(0.15, 9.0, -0.75);
+        t.linear.z = 3.0;
+        assert_eq!(planar_command(&t), Some((0.15, -0.75)));
+        t.angular.z = f64::NAN;
+        assert_eq!(planar_command(&t), None);
+    }
+
+    #[test]
+    fn covariance_is_diagonal_and_positive() {
+        let c = diff_drive_covariance();
+        for i in 0..6 {
+            for j in 0..6 {
+                assert_eq!(c[i * 6 + j] > 0.0, i == j, "({i}, {j})");
+            }
+        }
+    }
+}

@@ -1,0 +1,37 @@
+//! The ROS layer's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in `src/ros/`. Each variant names what it was
+/// doing and on which name (parameter, topic, service, file).
+#[derive(Debug, thiserror::Error)]
+pub enum RosError {
+    /// A `~` parameter has the wrong type or an invalid value.
+    #[error("parameter {name}: {reason}")]
+    Param { name: String, reason: String },
+    /// A rosrust call (publish, subscribe, advertise, connect) failed.
+    #[error("cannot {action} {name}: {reason}")]
+    Ros {
+        action: &'static str,
+        name: String,
+        reason: String,
+    },
+    /// A description file the node was pointed at is missing or unreadable.
+    #[error("{}: {reason}", path.display())]
+    File { path: PathBuf, reason: String },
+    /// A message field that cannot be used (non-finite pose, bad quaternion).
+    #[error("{field}: {reason}")]
+    BadMessage { field: String, reason: String },
+}
+
+impl RosError {
+    /// Wraps a rosrust error (they are not `std::error::Error + Send + Sync`
+    /// in a way thiserror can hold, so the text is kept).
+    pub fn ros(action: &'static str, name: &str, err: impl std::fmt::Display) -> Self {
+        RosError::Ros {
+            action,
+            name: name.to_string(),
+            reason: err.to_string(),
+        }
+    }
+}

@@ -1,0 +1,329 @@
+//! The sim node's `~` parameters, as one `Default + Deserialize` struct that
+//! loads the same from the parameter server and from `config/sim.yaml`.
+
+use super::error::RosError;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// How simulated time advances (`~mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// Paced against the wall clock by `~real_time_factor` (Gazebo's default).
+    #[default]
+    Realtime,
+    /// As fast as the CPU allows, publishing at the simulated rates.
+    Fast,
+    /// Time stands still until a `cmd_vel` arrives; each one advances it by
+    /// exactly `~control_period`, then odom, scan and clock are published.
+    Lockstep,
+}
+
+impl Mode {
+    /// The name used in `~mode`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Realtime => "realtime",
+            Mode::Fast => "fast",
+            Mode::Lockstep => "lockstep",
+        }
+    }
+}
+
+/// Parameters of `sim_node` (all private, `~name`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SimNodeParams {
+    /// `realtime`, `fast` or `lockstep` (default: `realtime`).
+    pub mode: Mode,
+    /// Simulated seconds per wall second in `realtime` mode (default: `1.0`).
+    pub real_time_factor: f64,
+    /// Simulated seconds that one `cmd_vel` advances in `lockstep` mode
+    /// (default: none = one laser period, `1 / update_rate` of the robot's
+    /// ray sensor, or 0.2 s if the robot has no laser).
+    pub control_period: Option<f64>,
+    /// URDF file of the robot (default: empty = read the `robot_description`
+    /// parameter, as Gazebo's `spawn_model -param` does).
+    pub robot: String,
+    /// World: a name in the package's `worlds/` folder (`empty` means
+    /// `worlds/empty.world`, or `worlds/empty.yaml` for an occupancy map) or a
+    /// file path (default: `empty`).
+    pub world: String,
+    /// Model name of the robot in `/gazebo/*` services and
+    /// `/gazebo/model_states` (default: empty = the URDF's `<robot name>`).
+    pub robot_name: String,
+    /// Spawn pose of the robot's root link in the world: x in m (default: `0`).
+    pub x: f64,
+    /// Spawn y in m (default: `0`).
+    pub y: f64,
+    /// Spawn heading in rad, counter-clockwise from +x (default: `0`).
+    pub yaw: f64,
+    /// Seed of the simulator's random generator, used for laser and
+    /// odometry noise (default: `0`).
+    pub seed: u64,
+    /// Goal `[x, y]` in m, drawn as a grey box, unless a model named `goal`
+    /// exists, which is drawn instead (default: none).
+    pub goal: Option<[f64; 2]>,
+    /// `/clock` messages per simulated second in `realtime` and `fast` modes
+    /// (default: `100`). Lockstep publishes one per step.
+    pub clock_rate: f64,
+    /// The trajectory marker gets a new point when the robot has moved this
+    /// far from the last one, in m (default: `0.01`).
+    pub trajectory_spacing: f64,
+    /// At most this many trajectory points are kept; beyond, every other
+    /// point is dropped, so old parts get coarser (default: `10000`).
+    pub trajectory_max_points: usize,
+    /// Marker array refreshes per wall second while the trajectory grows
+    /// (default: `2`). Model changes and resets republish at once.
+    pub marker_rate: f64,
+    /// Package root, where `worlds/` and `models/` are looked up (default:
+    /// empty = the source folder the node was built from; launch files set
+    /// it to `$(find pro_dueling)`).
+    pub package_root: String,
+}
+
+impl Default for SimNodeParams {
+    fn default() -> Self {
+        Self {
+            mode: Mode::Realtime,
+            real_time_factor: 1.0,
+            control_period: None,
+            robot: String::new(),
+            world: "empty".to_string(),
+            robot_name: String::new(),
+            x: 0.0,
+            y: 0.0,
+            yaw: 0.0,
+            seed: 0,
+            goal: None,
+            clock_rate: 100.0,
+            trajectory_spacing: 0.01,
+            trajectory_max_points: 10_000,
+            marker_rate: 2.0,
+            package_root: String::new(),
+        }
+    }
+}
+
+/// Default laser period when the robot has no ray sensor, in s (TurtleBot3's
+/// 5 Hz LDS).
+pub const DEFAULT_CONTROL_PERIOD: f64 = 0.2;
+
+impl SimNodeParams {
+    /// Deserialises a parameter tree (a JSON object, as the parameter server
+    /// returns `~`) and validates it. Also returns the keys it did not know,
+    /// so that the node can warn about typos.
+    pub fn from_value(value: serde_json::Value) -> Result<(Self, Vec<String>), RosError> {
+        let value = match value {
+            serde_json::Value::Null => serde_json::Value::Object(Default::default()),
+            v => v,
+        };
+        let known = known_keys();
+        let unknown = match &value {
+            serde_json::Value::Object(map) => map
+                .keys()
+                .filter(|k| !known.contains(k))
+                .cloned()
+                .collect(),
+            other => {
+                return Err(RosError::Param {
+                    name: "~".into(),
+                    reason: format!("expected a dictionary of parameters, got {other}"),
+                })
+            }
+        };
+        let params: Self = serde_json::from_value(value).map_err(|e| RosError::Param {
+            name: "~".into(),
+            reason: e.to_string(),
+        })?;
+        params.validate()?;
+        Ok((params, unknown))
+    }
+
+    /// Loads from a YAML file in the same layout (e.g. `config/sim.yaml`).
+    pub fn from_yaml_file(path: &Path) -> Result<(Self, Vec<String>), RosError> {
+        let text = std::fs::read_to_string(path).map_err(|e| RosError::File {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        let value: serde_json::Value =
+            serde_yaml_ng::from_str(&text).map_err(|e| RosError::File {
+                path: path.to_path_buf(),
+                reason: e.to_string(),
+            })?;
+        Self::from_value(value)
+    }
+
+    /// Checks ranges: positive finite rates and periods, finite spawn pose.
+    pub fn validate(&self) -> Result<(), RosError> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(RosError::Param {
+                    name: format!("~{name}"),
+                    reason: format!("must be a positive number, got {v}"),
+                })
+            }
+        };
+        positive("real_time_factor", self.real_time_factor)?;
+        if let Some(p) = self.control_period {
+            positive("control_period", p)?;
+        }
+        positive("clock_rate", self.clock_rate)?;
+        positive("marker_rate", self.marker_rate)?;
+        if !(self.trajectory_spacing.is_finite() && self.trajectory_spacing >= 0.0) {
+            return Err(RosError::Param {
+                name: "~trajectory_spacing".into(),
+                reason: format!("must be >= 0, got {}", self.trajectory_spacing),
+            });
+        }
+        if self.trajectory_max_points < 2 {
+            return Err(RosError::Param {
+                name: "~trajectory_max_points".into(),
+                reason: format!("must be at least 2, got {}", self.trajectory_max_points),
+            });
+        }
+        for (name, v) in [("x", self.x), ("y", self.y), ("yaw", self.yaw)] {
+            if !v.is_finite() {
+                return Err(RosError::Param {
+                    name: format!("~{name}"),
+                    reason: format!("must be finite, got {v}"),
+                });
+            }
+        }
+        if let Some([gx, gy]) = self.goal {
+            if !(gx.is_finite() && gy.is_finite()) {
+                return Err(RosError::Param {
+                    name: "~goal".into(),
+                    reason: format!("must be finite, got [{gx}, {gy}]"),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The lockstep control period: `~control_period`, else one period of a
+    /// laser scanning at `laser_rate_hz`, else [`DEFAULT_CONTROL_PERIOD`].
+    pub fn control_period(&self, laser_rate_hz: Option<f64>) -> f64 {
+        self.control_period
+            .or_else(|| laser_rate_hz.filter(|r| r.is_finite() && *r > 0.0).map(|r| 1.0 / r))
+            .unwrap_or(DEFAULT_CONTROL_PERIOD)
+    }
+
+    /// The package root: `~package_root`, else the folder this crate was
+    /// built from.
+    pub fn package_root(&self) -> PathBuf {
+        if self.package_root.is_empty() {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        } else {
+            PathBuf::from(&self.package_root)
+        }
+    }
+
+    /// The world file `~world` names; see [`resolve_world`].
+    pub fn world_path(&self) -> PathBuf {
+        resolve_world(&self.world, &self.package_root())
+    }
+}
+
+fn known_keys() -> Vec<String> {
+    match serde_json::to_value(SimNodeParams::default()) {
+        Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// Turns a `world:=` argument into a file: a bare name (no `/`, no
+/// extension) is looked up as `worlds/NAME.world`, then `worlds/NAME.sdf`,
+/// then `worlds/NAME.yaml` under `package_root`; anything else is a path,
+/// taken as given if it exists and otherwise relative to `package_root`
+/// (roslaunch starts nodes in `~/.ros`, so relative paths rarely mean the
+/// current folder). A name that matches nothing maps to the `.world` file, so
+/// the error names the file that was expected.
+pub fn resolve_world(world: &str, package_root: &Path) -> PathBuf {
+    let as_path = Path::new(world);
+    let bare = !world.contains('/') && as_path.extension().is_none();
+    if bare {
+        let dir = package_root.join("worlds");
+        for ext in ["world", "sdf", "yaml"] {
+            let candidate = dir.join(format!("{world}.{ext}"));
+            if candidate.is_file() {
+                return candidate;
+            }
+        }
+        return dir.join(format!("{world}.world"));
+    }
+    if as_path.is_absolute() || as_path.exists() {
+        as_path.to_path_buf()
+    } else {
+        package_root.join(as_path)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn empty_tree_gives_defaults() {
+        let (p, unknown) = SimNodeParams::from_value(serde_json::Value::Null).unwrap();
+        assert_eq!(p, SimNodeParams::default());
+        assert!(unknown.is_empty());
+    }
+
+    #[test]
+    fn parameter_server_values_deserialise() {
+        // Integers where floats are expected, as roslaunch passes `x:=1`.
+        let v = json!({"mode": "lockstep", "x": 1, "y": -0.5, "real_time_factor": 2,
+                       "goal": [2, 2.5], "control_period": 0.1, "typo_key": true});
+        let (p, unknown) = SimNodeParams::from_value(v).unwrap();
+        assert_eq!(p.mode, Mode::Lockstep);
+        assert_eq!((p.x, p.y), (1.0, -0.5));
+        assert_eq!(p.real_time_factor, 2.0);
+        assert_eq!(p.goal, Some([2.0, 2.5]));
+        assert_eq!(p.control_period(Some(5.0)), 0.1);
+        assert_eq!(unknown, vec!["typo_key".to_string()]);
+    }
+
+    #[test]
+    fn bad_values_name_the_parameter() {
+        let err = SimNodeParams::from_value(json!({"mode": "slow"})).unwrap_err();
+        assert!(err.to_string().contains("slow"), "{err}");
+        let err = SimNodeParams::from_value(json!({"real_time_factor": 0})).unwrap_err();
+        assert!(err.to_string().contains("~real_time_factor"), "{err}");
+        let err = SimNodeParams::from_value(json!({"control_period": -0.2})).unwrap_err();
+        assert!(err.to_string().contains("~control_period"), "{err}");
+        let err = SimNodeParams::from_value(json!([1, 2])).unwrap_err();
+        assert!(err.to_string().contains("dictionary"), "{err}");
+    }
+
+    #[test]
+    fn control_period_defaults_to_the_laser_period() {
+        let p = SimNodeParams::default();
+        assert!((p.control_period(Some(5.0)) - 0.2).abs() < 1e-15);
+        assert!((p.control_period(Some(10.0)) - 0.1).abs() < 1e-15);
+        assert_eq!(p.control_period(None), DEFAULT_CONTROL_PERIOD);
+        assert_eq!(p.control_period(Some(0.0)), DEFAULT_CONTROL_PERIOD);
+    }
+
+    #[test]
+    fn worlds_resolve_by_name_or_path() {
+        let dir = std::env::temp_dir().join(format!("pd_params_{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("worlds")).unwrap();
+        std::fs::write(dir.join("worlds/maze.yaml"), "image: m.pgm\n").unwrap();
+        assert_eq!(resolve_world("maze", &dir), dir.join("worlds/maze.yaml"));
+        assert_eq!(resolve_world("nothing", &dir), dir.join("worlds/nothing.world"));
+        assert_eq!(resolve_world("/abs/a.world", &dir), PathBuf::from("/abs/a.world"));
+        assert_eq!(resolve_world("worlds/x.world", &dir), dir.join("worlds/x.world"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_shipped_config_loads() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/sim.yaml");
+        let (_, unknown) = SimNodeParams::from_yaml_file(&path).unwrap();
+        assert!(unknown.is_empty(), "unknown keys in config/sim.yaml: {unknown:?}");
+    }
+}
