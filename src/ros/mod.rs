@@ -2,6 +2,7 @@
 //! simulator node's publishers and services. Nothing below `src/ros/` sees a
 //! ROS type.
 
+pub mod bench;
 pub mod convert;
 pub mod error;
 pub mod gazebo_msgs;

@@ -1,0 +1,119 @@
+//! `cargo run --release --bin bench_ros [-- --steps N --rounds N --world FILE --robot FILE --no-sim-time --ping-only SAMPLES]`
+//!
+//! Measures lockstep round trips per second (`cmd_vel` -> `scan`, sim node in
+//! its own process) and the bare rosrust topic ping-pong between two
+//! processes, on a private ROS master, and prints both and their ratio.
+//! `--echo N` is the internal echo mode of the ping-pong.
+
+use anyhow::{bail, Context, Result};
+use pro_dueling::ros::bench::{self, BenchOptions, BenchReport, Timings};
+use std::path::PathBuf;
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("bench_ros: error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn value<T: std::str::FromStr>(args: &mut impl Iterator<Item = String>, flag: &str) -> Result<T> {
+    let v = args
+        .next()
+        .with_context(|| format!("{flag} needs a value"))?;
+    v.parse()
+        .map_err(|_| anyhow::anyhow!("{flag}: cannot parse {v:?}"))
+}
+
+fn run() -> Result<()> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut opts = BenchOptions {
+        steps: 5000,
+        warmup: 200,
+        rounds: 3,
+        world: root.join("worlds/empty.world"),
+        robot: root.join("urdf/turtlebot3_burger.urdf"),
+        sim_time: true,
+        speed: 0.15,
+        ping_only: None,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--echo" => {
+                let samples: usize = value(&mut args, "--echo")?;
+                return Ok(bench::echo_main(samples)?);
+            }
+            "--steps" => opts.steps = value(&mut args, "--steps")?,
+            "--warmup" => opts.warmup = value(&mut args, "--warmup")?,
+            "--rounds" => opts.rounds = value(&mut args, "--rounds")?,
+            "--world" => opts.world = value(&mut args, "--world")?,
+            "--robot" => opts.robot = value(&mut args, "--robot")?,
+            "--no-sim-time" => opts.sim_time = false,
+            "--ping-only" => opts.ping_only = Some(value(&mut args, "--ping-only")?),
+            "-h" | "--help" => {
+                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--ping-only SAMPLES]");
+                return Ok(());
+            }
+            other => bail!("unknown argument {other:?} (try --help)"),
+        }
+    }
+    let exe = std::env::current_exe().context("cannot find this binary")?;
+    let sim_node = exe.with_file_name("pd_sim_node");
+    let report = bench::run(&opts, &exe, &sim_node)?;
+    print_report(&opts, &report);
+    Ok(())
+}
+
+fn line(name: &str, t: &Timings) {
+    println!(
+        "  {name:<26} {:>8.0} round trips/s   p50 {:>6.0} us   p99 {:>6.0} us",
+        t.rate(),
+        t.quantile_us(0.5),
+        t.quantile_us(0.99)
+    );
+}
+
+fn print_report(opts: &BenchOptions, r: &BenchReport) {
+    if r.lockstep.is_empty() {
+        println!(
+            "bench_ros: {} rounds x {} ping-pongs, pong scans of {} ranges",
+            opts.rounds, opts.steps, r.scan_samples
+        );
+    } else {
+        println!(
+            "bench_ros: {} rounds x {} steps, scan of {} ranges, control period {:.3} s, /use_sim_time {} for the sim node",
+            opts.rounds, opts.steps, r.scan_samples, r.period, opts.sim_time
+        );
+    }
+    for (i, p) in r.ping_pong.iter().enumerate() {
+        println!("round {}:", i + 1);
+        line("bare ping-pong", p);
+        if let Some(l) = r.lockstep.get(i) {
+            line("lockstep cmd_vel -> scan", l);
+        }
+    }
+    if r.lockstep.is_empty() {
+        return;
+    }
+    if let (Some(p), Some(l), Some(ratio)) = (
+        BenchReport::best(&r.ping_pong),
+        BenchReport::best(&r.lockstep),
+        r.ratio(),
+    ) {
+        println!(
+            "best: ping-pong {:.0}/s, lockstep {:.0}/s, ratio {:.2} (goal >= 0.75)",
+            p.rate(),
+            l.rate(),
+            ratio
+        );
+    }
+    let steps = (opts.rounds * (opts.steps + opts.warmup)) as f64;
+    println!(
+        "checks: {} stamp errors; odometry x = {:.3} m after {} steps at {} m/s (expected {:.3} m)",
+        r.stamp_errors,
+        r.final_x,
+        steps,
+        opts.speed,
+        steps * opts.speed * r.period
+    );
+}
