@@ -16,6 +16,14 @@ pub fn time_from_secs(t: f64) -> rosrust::Time {
     rosrust::Time::from_nanos((t * 1e9).round() as i64)
 }
 
+/// Simulated nanoseconds -> ROS time, exactly.
+pub fn time_from_nanos(ns: u64) -> rosrust::Time {
+    rosrust::Time {
+        sec: (ns / 1_000_000_000).min(u64::from(u32::MAX)) as u32,
+        nsec: (ns % 1_000_000_000) as u32,
+    }
+}
+
 /// ROS time -> seconds.
 pub fn secs_from_time(t: rosrust::Time) -> f64 {
     f64::from(t.sec) + f64::from(t.nsec) * 1e-9
@@ -159,23 +167,16 @@ pub fn diff_drive_covariance() -> [f64; 36] {
     c
 }
 
-/// A range as the laser publishes it: NaN, negative and beyond-`range_max`
-/// readings become `+inf` ("no return", as Gazebo's ray sensor reports a
-/// ray that hits nothing), so the published scan never holds a NaN.
-pub fn laser_range(r: f32, range_max: f32) -> f32 {
-    if r.is_nan() || r < 0.0 || r > range_max {
+/// A range as the laser publishes it. The simulator already masks ranges as
+/// Gazebo does (REP 117: `+inf` for no return within `range_max`, `-inf` for
+/// a hit closer than `range_min`); this only guarantees that a NaN, which
+/// would break every client's `min()`, is never published: it becomes `+inf`.
+pub fn laser_range(r: f32) -> f32 {
+    if r.is_nan() {
         f32::INFINITY
     } else {
         r
     }
-}
-
-/// What the node makes of a `cmd_vel` twist: the diff-drive plugin reads
-/// `linear.x` and `angular.z` only. `None` when either is not finite (the
-/// simulator would ignore it too; the node warns).
-pub fn planar_command(t: &Twist) -> Option<(f64, f64)> {
-    let (v, w) = (t.linear.x, t.angular.z);
-    (v.is_finite() && w.is_finite()).then_some((v, w))
 }
 
 #[cfg(test)]
@@ -192,6 +193,8 @@ mod tests {
         assert_eq!(time_from_secs(-3.0), rosrust::Time::default());
         assert_eq!(time_from_secs(f64::NAN), rosrust::Time::default());
         assert!((secs_from_time(time_from_secs(12.345_678_9)) - 12.345_678_9).abs() < 1e-9);
+        let t = time_from_nanos(20_200_000_001);
+        assert_eq!((t.sec, t.nsec), (20, 200_000_001));
     }
 
     #[test]
@@ -241,20 +244,10 @@ mod tests {
 
     #[test]
     fn ranges_are_never_nan() {
-        assert_eq!(laser_range(f32::NAN, 3.5), f32::INFINITY);
-        assert_eq!(laser_range(4.0, 3.5), f32::INFINITY);
-        assert_eq!(laser_range(-0.1, 3.5), f32::INFINITY);
-        assert_eq!(laser_range(1.25, 3.5), 1.25);
-        assert_eq!(laser_range(f32::INFINITY, 3.5), f32::INFINITY);
-    }
-
-    #[test]
-    fn commands_keep_only_planar_finite_parts() {
-        let mut t = twist_from_planar(0.15, 9.0, -0.75);
-        t.linear.z = 3.0;
-        assert_eq!(planar_command(&t), Some((0.15, -0.75)));
-        t.angular.z = f64::NAN;
-        assert_eq!(planar_command(&t), None);
+        assert_eq!(laser_range(f32::NAN), f32::INFINITY);
+        assert_eq!(laser_range(f32::NEG_INFINITY), f32::NEG_INFINITY);
+        assert_eq!(laser_range(1.25), 1.25);
+        assert_eq!(laser_range(f32::INFINITY), f32::INFINITY);
     }
 
     #[test]

@@ -19,6 +19,13 @@ pub enum RosError {
     /// A description file the node was pointed at is missing or unreadable.
     #[error("{}: {reason}", path.display())]
     File { path: PathBuf, reason: String },
+    /// A robot, world or spawned model description is missing or broken
+    /// (the model layer's error names the file and element).
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    /// The simulator refused a robot, world or request.
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
     /// A message field that cannot be used (non-finite pose, bad quaternion).
     #[error("{field}: {reason}")]
     BadMessage { field: String, reason: String },

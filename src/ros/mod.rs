@@ -10,6 +10,7 @@ pub mod markers;
 pub mod params;
 pub mod publish;
 pub mod robot_frames;
+pub mod sim_node;
 pub mod throttle;
 
 pub use error::RosError;

@@ -2,6 +2,7 @@
 //! loads the same from the parameter server and from `config/sim.yaml`.
 
 use super::error::RosError;
+use crate::sim::SimConfig;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -80,6 +81,12 @@ pub struct SimNodeParams {
     /// empty = the source folder the node was built from; launch files set
     /// it to `$(find pro_dueling)`).
     pub package_root: String,
+    /// Simulator options (`~sim/physics_rate_hz`, `~sim/laser_noise`,
+    /// `~sim/odom_noise/...`, `~sim/max_linear`, ...; default:
+    /// [`SimConfig::default`]). Its `seed` and `spawn` are overridden by
+    /// `~seed` and `~x`, `~y`, `~yaw`.
+    #[serde(skip_serializing)]
+    pub sim: SimConfig,
 }
 
 impl Default for SimNodeParams {
@@ -101,6 +108,7 @@ impl Default for SimNodeParams {
             trajectory_max_points: 10_000,
             marker_rate: 2.0,
             package_root: String::new(),
+            sim: SimConfig::default(),
         }
     }
 }
@@ -221,6 +229,15 @@ impl SimNodeParams {
         }
     }
 
+    /// The simulator options: `~sim` with `~seed` and the spawn pose applied.
+    pub fn sim_config(&self) -> SimConfig {
+        SimConfig {
+            seed: self.seed,
+            spawn: crate::model::Pose2::new(self.x, self.y, self.yaw),
+            ..self.sim.clone()
+        }
+    }
+
     /// The world file `~world` names; see [`resolve_world`].
     pub fn world_path(&self) -> PathBuf {
         resolve_world(&self.world, &self.package_root())
@@ -228,10 +245,13 @@ impl SimNodeParams {
 }
 
 fn known_keys() -> Vec<String> {
-    match serde_json::to_value(SimNodeParams::default()) {
+    let mut keys = match serde_json::to_value(SimNodeParams::default()) {
         Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
         _ => Vec::new(),
-    }
+    };
+    // Not serialisable (SimConfig only deserialises), so listed by hand.
+    keys.push("sim".to_string());
+    keys
 }
 
 /// Turns a `world:=` argument into a file: a bare name (no `/`, no
@@ -277,7 +297,8 @@ mod tests {
     fn parameter_server_values_deserialise() {
         // Integers where floats are expected, as roslaunch passes `x:=1`.
         let v = json!({"mode": "lockstep", "x": 1, "y": -0.5, "real_time_factor": 2,
-                       "goal": [2, 2.5], "control_period": 0.1, "typo_key": true});
+                       "goal": [2, 2.5], "control_period": 0.1, "typo_key": true,
+                       "seed": 7, "sim": {"physics_rate_hz": 200, "laser_noise": false}});
         let (p, unknown) = SimNodeParams::from_value(v).unwrap();
         assert_eq!(p.mode, Mode::Lockstep);
         assert_eq!((p.x, p.y), (1.0, -0.5));
@@ -285,6 +306,11 @@ mod tests {
         assert_eq!(p.goal, Some([2.0, 2.5]));
         assert_eq!(p.control_period(Some(5.0)), 0.1);
         assert_eq!(unknown, vec!["typo_key".to_string()]);
+        let cfg = p.sim_config();
+        assert_eq!(cfg.physics_rate_hz, 200.0);
+        assert!(!cfg.laser_noise);
+        assert_eq!(cfg.seed, 7);
+        assert_eq!((cfg.spawn.x, cfg.spawn.y), (1.0, -0.5));
     }
 
     #[test]

@@ -1,0 +1,837 @@
+//! `sim_node`: Gazebo's ROS interface over [`Simulator`].
+//!
+//! Threads: rosrust calls the `cmd_vel` callback and the service handlers on
+//! its own threads; they only send an [`Event`] to the main thread, which
+//! owns the simulator and does all stepping and publishing. A service
+//! handler waits for the main thread's answer, so services see the
+//! simulator between two steps, never during one.
+//!
+//! # Lockstep protocol
+//!
+//! - At start-up, and after every `reset_simulation`, `reset_world` and
+//!   robot teleport (`set_model_state` on the robot), the node publishes the
+//!   current observation once without advancing time.
+//! - Each `cmd_vel` sets the command and advances simulated time by exactly
+//!   `~control_period`, then publishes, all with the same stamp and in this
+//!   order: `/clock`, `odom`, `joint_states`, `tf`, `scan`.
+//! - `scan` and `odom` are latched in lockstep, so a client that subscribes
+//!   late still gets the current observation.
+//! - Topics are separate TCP connections: a client must not assume that
+//!   `odom` arrived because `scan` did. Match stamps (and `header.seq`, which
+//!   grows by one per message on each topic, since a reset repeats stamps).
+//! - While paused (`pause_physics`), commands are stored but time does not
+//!   advance, so no observation follows: as in Gazebo.
+
+use super::convert::{
+    diff_drive_covariance, isometry_from_pose, isometry_from_pose2, laser_range,
+    pose2_from_isometry, pose_from_isometry, pose_from_pose2, time_from_nanos,
+    transform_from_isometry, twist_from_planar, world_twist,
+};
+use super::error::RosError;
+use super::gazebo_msgs::{
+    DeleteModel, DeleteModelRes, GetModelState, GetModelStateRes, ModelStates, SetModelState,
+    SetModelStateRes, SpawnModel, SpawnModelRes,
+};
+use super::markers::{self, DrawnModel, Goal, Trajectory};
+use super::params::{Mode, SimNodeParams};
+use super::publish::Outlet;
+use super::robot_frames::RobotFrames;
+use super::throttle::Throttle;
+use crate::model::{self, Laser, ModelSearchPath, Robot};
+use crate::sim::{CommandStatus, Simulator};
+use nalgebra::Isometry3;
+use rosrust_msg::geometry_msgs::{PoseWithCovariance, TransformStamped, Twist, TwistWithCovariance};
+use rosrust_msg::nav_msgs::Odometry;
+use rosrust_msg::rosgraph_msgs::Clock;
+use rosrust_msg::sensor_msgs::{JointState, LaserScan};
+use rosrust_msg::std_msgs::Header;
+use rosrust_msg::std_srvs::{Empty, EmptyRes};
+use rosrust_msg::tf2_msgs::TFMessage;
+use rosrust_msg::visualization_msgs::MarkerArray;
+use std::path::Path;
+use std::sync::mpsc::{self, RecvTimeoutError, Sender};
+use std::time::{Duration, Instant};
+
+/// Name of the model drawn as the goal instead of as an obstacle.
+pub const GOAL_MODEL: &str = "goal";
+
+/// How long a service handler waits for the main thread.
+const SERVICE_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// What the rosrust threads hand to the main thread.
+enum Event {
+    /// A `cmd_vel`: `linear.x` (m/s) and `angular.z` (rad/s) as received.
+    Command { linear: f64, angular: f64 },
+    /// A service request, run on the main thread.
+    Call(Box<dyn FnOnce(&mut SimNode) + Send>),
+}
+
+/// Runs a closure on the main thread and waits for its result.
+fn call<R: Send + 'static>(
+    tx: &Sender<Event>,
+    f: impl FnOnce(&mut SimNode) -> R + Send + 'static,
+) -> Result<R, String> {
+    let (reply_tx, reply_rx) = mpsc::sync_channel(1);
+    tx.send(Event::Call(Box::new(move |node| {
+        let _ = reply_tx.send(f(node));
+    })))
+    .map_err(|_| "sim_node is shutting down".to_string())?;
+    reply_rx
+        .recv_timeout(SERVICE_TIMEOUT)
+        .map_err(|_| format!("sim_node did not answer within {SERVICE_TIMEOUT:?}"))
+}
+
+struct Outlets {
+    clock: Outlet<Clock>,
+    odom: Outlet<Odometry>,
+    joints: Outlet<JointState>,
+    tf: Outlet<TFMessage>,
+    tf_static: Outlet<TFMessage>,
+    scan: Option<Outlet<LaserScan>>,
+    model_states: Outlet<ModelStates>,
+    markers: Outlet<MarkerArray>,
+}
+
+/// The node's state, owned by the main thread.
+pub struct SimNode {
+    sim: Simulator,
+    params: SimNodeParams,
+    mode: Mode,
+    robot_name: String,
+    frames: RobotFrames,
+    /// For each moving joint of `frames`: index into `wheel_states()`
+    /// (0 left, 1 right) or `None` (held at zero).
+    wheel_of_joint: Vec<Option<usize>>,
+    laser: Option<Laser>,
+    odom_frame: String,
+    base_frame: String,
+    publish_odom_tf: bool,
+    out: Outlets,
+    trajectory: Trajectory,
+    paused: bool,
+    control_period: f64,
+    search: ModelSearchPath,
+    clamp_warning: Throttle,
+    nan_warning: Throttle,
+    /// Models changed: republish the markers now.
+    markers_dirty: bool,
+    /// The trajectory grew since the last marker publication.
+    trajectory_grew: bool,
+    markers_sent: Option<Instant>,
+    get_state_requests: u32,
+    /// Realtime/fast: simulated time jumped (reset); reschedule.
+    time_jumped: bool,
+}
+
+/// Reads the node's parameters, loads robot and world, and runs until
+/// shutdown. Errors name the file or parameter at fault.
+pub fn run() -> Result<(), RosError> {
+    rosrust::try_init("sim_node").map_err(|e| {
+        let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311/".into());
+        RosError::ros("connect to the ROS master at", &master, e)
+    })?;
+    let (params, unknown) = SimNodeParams::from_value(private_params())?;
+    for key in unknown {
+        rosrust::ros_warn!("sim_node: unknown parameter ~{} ignored", key);
+    }
+    let package_root = params.package_root();
+    let search = ModelSearchPath::from_env(&package_root);
+    let robot = load_robot(&params, &search)?;
+    let world_path = params.world_path();
+    if !world_path.is_file() {
+        return Err(RosError::File {
+            path: world_path,
+            reason: format!("world file not found (~world = {:?})", params.world),
+        });
+    }
+    let world = model::load_world(&world_path, &search)?;
+    let sim = Simulator::new(&robot, &world, params.sim_config())?;
+    let (tx, rx) = mpsc::channel();
+    let mut node = SimNode::new(sim, params, search)?;
+    let _ros = node.connect(&tx)?;
+    rosrust::ros_info!(
+        "sim_node: {} in {} ({} mode{})",
+        robot.source.display(),
+        world.source.display(),
+        node.mode.name(),
+        if node.mode == Mode::Lockstep {
+            format!(", {} s per cmd_vel", node.control_period)
+        } else {
+            String::new()
+        }
+    );
+    node.run(&rx)
+}
+
+fn private_params() -> serde_json::Value {
+    // `~` holds nothing (an error from the master) when no parameter is set.
+    rosrust::param("~")
+        .and_then(|p| p.get::<serde_json::Value>().ok())
+        .unwrap_or(serde_json::Value::Null)
+}
+
+fn load_robot(params: &SimNodeParams, search: &ModelSearchPath) -> Result<Robot, RosError> {
+    if !params.robot.is_empty() {
+        let path = Path::new(&params.robot);
+        if !path.is_file() {
+            return Err(RosError::File {
+                path: path.to_path_buf(),
+                reason: "robot file not found (~robot)".into(),
+            });
+        }
+        return Ok(model::load_robot_with(path, search)?);
+    }
+    let xml: Option<String> = rosrust::param("robot_description").and_then(|p| p.get().ok());
+    match xml {
+        Some(xml) => Ok(Robot::from_urdf_str_with(&xml, Path::new("robot_description"), search)?),
+        None => Err(RosError::Param {
+            name: "~robot".into(),
+            reason: "no robot: set ~robot to a URDF file or robot_description to its text".into(),
+        }),
+    }
+}
+
+/// Handles a rosrust registration must keep alive.
+pub struct Connections {
+    _subscriber: rosrust::Subscriber,
+    _services: Vec<rosrust::Service>,
+}
+
+impl SimNode {
+    fn new(sim: Simulator, params: SimNodeParams, search: ModelSearchPath) -> Result<Self, RosError> {
+        let robot = sim.robot().clone();
+        let mode = params.mode;
+        let frames = RobotFrames::new(&robot);
+        let dd = &robot.diff_drive;
+        let wheel_of_joint = frames
+            .moving
+            .iter()
+            .map(|j| {
+                if j.name == dd.left_joint {
+                    Some(0)
+                } else if j.name == dd.right_joint {
+                    Some(1)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let lockstep = mode == Mode::Lockstep;
+        let queue = 100;
+        let scan = match &robot.laser {
+            Some(l) => Some(Outlet::new(&l.topic, queue, lockstep)?),
+            None => None,
+        };
+        let out = Outlets {
+            clock: Outlet::new("clock", queue, false)?,
+            odom: Outlet::new(&dd.odometry_topic, queue, lockstep)?,
+            joints: Outlet::new("joint_states", queue, false)?,
+            tf: Outlet::new("tf", queue, false)?,
+            tf_static: Outlet::new("tf_static", queue, true)?,
+            scan,
+            model_states: Outlet::new("gazebo/model_states", queue, false)?,
+            markers: Outlet::new("visualization_marker_array", 10, true)?,
+        };
+        let robot_name = if params.robot_name.is_empty() {
+            robot.name.clone()
+        } else {
+            params.robot_name.clone()
+        };
+        let control_period = params.control_period(robot.laser.as_ref().map(|l| l.update_rate));
+        Ok(Self {
+            trajectory: Trajectory::new(params.trajectory_spacing, params.trajectory_max_points),
+            laser: robot.laser.clone(),
+            odom_frame: dd.odometry_frame.clone(),
+            base_frame: dd.robot_base_frame.clone(),
+            publish_odom_tf: dd.publish_odom_tf,
+            sim,
+            mode,
+            robot_name,
+            frames,
+            wheel_of_joint,
+            out,
+            paused: false,
+            control_period,
+            search,
+            clamp_warning: Throttle::new(Duration::from_secs(5)),
+            nan_warning: Throttle::new(Duration::from_secs(5)),
+            markers_dirty: true,
+            trajectory_grew: false,
+            markers_sent: None,
+            get_state_requests: 0,
+            time_jumped: false,
+            params,
+        })
+    }
+
+    /// Subscribes to the command topic and advertises the services.
+    fn connect(&self, tx: &Sender<Event>) -> Result<Connections, RosError> {
+        let topic = self.sim.robot().diff_drive.command_topic.clone();
+        // Lockstep: every command is a step, keep them all; otherwise only
+        // the latest matters.
+        let queue = if self.mode == Mode::Lockstep { 1000 } else { 10 };
+        let cmd_tx = tx.clone();
+        let subscriber = rosrust::subscribe(&topic, queue, move |t: Twist| {
+            let _ = cmd_tx.send(Event::Command {
+                linear: t.linear.x,
+                angular: t.angular.z,
+            });
+        })
+        .map_err(|e| RosError::ros("subscribe to", &topic, e))?;
+
+        let mut services = Vec::new();
+        let empty = |name: &str, f: fn(&mut SimNode)| -> Result<rosrust::Service, RosError> {
+            let tx = tx.clone();
+            rosrust::service::<Empty, _>(name, move |_| call(&tx, f).map(|()| EmptyRes {}))
+                .map_err(|e| RosError::ros("advertise", name, e))
+        };
+        services.push(empty("gazebo/reset_simulation", SimNode::reset_simulation)?);
+        services.push(empty("gazebo/reset_world", SimNode::reset_world)?);
+        services.push(empty("gazebo/pause_physics", |n| n.paused = true)?);
+        services.push(empty("gazebo/unpause_physics", |n| n.paused = false)?);
+
+        let name = "gazebo/set_model_state";
+        let t = tx.clone();
+        services.push(
+            rosrust::service::<SetModelState, _>(name, move |req| {
+                call(&t, move |n| n.set_model_state(&req.model_state))
+            })
+            .map_err(|e| RosError::ros("advertise", name, e))?,
+        );
+        let name = "gazebo/get_model_state";
+        let t = tx.clone();
+        services.push(
+            rosrust::service::<GetModelState, _>(name, move |req| {
+                call(&t, move |n| n.get_model_state(&req.model_name, &req.relative_entity_name))
+            })
+            .map_err(|e| RosError::ros("advertise", name, e))?,
+        );
+        let name = "gazebo/spawn_sdf_model";
+        let t = tx.clone();
+        services.push(
+            rosrust::service::<SpawnModel, _>(name, move |req| call(&t, move |n| n.spawn_sdf_model(&req)))
+                .map_err(|e| RosError::ros("advertise", name, e))?,
+        );
+        let name = "gazebo/delete_model";
+        let t = tx.clone();
+        services.push(
+            rosrust::service::<DeleteModel, _>(name, move |req| call(&t, move |n| n.delete_model(&req.model_name)))
+                .map_err(|e| RosError::ros("advertise", name, e))?,
+        );
+        Ok(Connections {
+            _subscriber: subscriber,
+            _services: services,
+        })
+    }
+
+    fn run(&mut self, rx: &mpsc::Receiver<Event>) -> Result<(), RosError> {
+        self.publish_static_tf()?;
+        match self.mode {
+            Mode::Lockstep => self.run_lockstep(rx),
+            Mode::Realtime | Mode::Fast => self.run_paced(rx),
+        }
+    }
+
+    // ----- main loops -----
+
+    fn run_lockstep(&mut self, rx: &mpsc::Receiver<Event>) -> Result<(), RosError> {
+        self.publish_observation()?;
+        while rosrust::is_ok() {
+            match rx.recv_timeout(Duration::from_millis(100)) {
+                Ok(Event::Command { linear, angular }) => {
+                    self.apply_command(linear, angular);
+                    if !self.paused {
+                        self.sim.step(self.control_period);
+                        self.publish_observation()?;
+                    }
+                }
+                Ok(Event::Call(f)) => f(self),
+                Err(RecvTimeoutError::Timeout) => {}
+                Err(RecvTimeoutError::Disconnected) => break,
+            }
+            self.maybe_publish_markers()?;
+        }
+        Ok(())
+    }
+
+    /// Realtime (paced by `~real_time_factor`) and fast (unpaced): step from
+    /// one publication to the next, in integer nanoseconds so that rates do
+    /// not drift.
+    fn run_paced(&mut self, rx: &mpsc::Receiver<Event>) -> Result<(), RosError> {
+        let period_ns = |hz: f64| ((1e9 / hz).round() as u64).max(1);
+        let clock_ns = period_ns(self.params.clock_rate);
+        let odom_ns = period_ns(self.sim.robot().diff_drive.update_rate.max(1e-3));
+        let scan_ns = self.laser.as_ref().map(|l| period_ns(l.update_rate.max(1e-3)));
+        let pace = self.mode == Mode::Realtime;
+        let rtf = self.params.real_time_factor;
+
+        let mut anchor = (Instant::now(), self.sim.time_nanos());
+        let mut next = [0u64; 3]; // clock, odom, scan
+        while rosrust::is_ok() {
+            // Events first, without blocking.
+            loop {
+                match rx.try_recv() {
+                    Ok(e) => self.handle(e),
+                    Err(mpsc::TryRecvError::Empty) => break,
+                    Err(mpsc::TryRecvError::Disconnected) => return Ok(()),
+                }
+            }
+            if self.time_jumped {
+                self.time_jumped = false;
+                let t = self.sim.time_nanos();
+                next = [t; 3];
+                anchor = (Instant::now(), t);
+            }
+            self.maybe_publish_markers()?;
+            if self.paused {
+                if let Ok(e) = rx.recv_timeout(Duration::from_millis(50)) {
+                    self.handle(e);
+                }
+                anchor = (Instant::now(), self.sim.time_nanos());
+                continue;
+            }
+
+            let t = self.sim.time_nanos();
+            let stamp = time_from_nanos(t);
+            if t >= next[0] {
+                self.publish_clock(stamp)?;
+                next[0] = t + clock_ns;
+            }
+            if t >= next[1] {
+                self.publish_odometry(stamp)?;
+                self.publish_model_states(stamp)?;
+                next[1] = t + odom_ns;
+            }
+            if let Some(scan_ns) = scan_ns {
+                if t >= next[2] {
+                    self.publish_scan(stamp)?;
+                    next[2] = t + scan_ns;
+                }
+            }
+            let due = next[0].min(next[1]).min(if scan_ns.is_some() { next[2] } else { u64::MAX });
+
+            if pace {
+                let wall = Duration::from_secs_f64((due - anchor.1) as f64 * 1e-9 / rtf);
+                let target = anchor.0 + wall;
+                let now = Instant::now();
+                if now > target + Duration::from_millis(500) {
+                    // Far behind (slow machine, debugger): run on from here
+                    // rather than race to catch up.
+                    anchor = (now, t);
+                } else if target > now {
+                    match rx.recv_timeout(target - now) {
+                        Ok(e) => {
+                            // Handle it and re-plan; time has not moved.
+                            self.handle(e);
+                            continue;
+                        }
+                        Err(RecvTimeoutError::Timeout) => {}
+                        Err(RecvTimeoutError::Disconnected) => return Ok(()),
+                    }
+                }
+            }
+            self.sim.step((due - t) as f64 * 1e-9);
+        }
+        Ok(())
+    }
+
+    fn handle(&mut self, e: Event) {
+        match e {
+            Event::Command { linear, angular } => self.apply_command(linear, angular),
+            Event::Call(f) => f(self),
+        }
+    }
+
+    fn apply_command(&mut self, linear: f64, angular: f64) {
+        match self.sim.set_command(linear, angular) {
+            CommandStatus::Accepted => {}
+            CommandStatus::Clamped { linear: l, angular: a } => {
+                if let Some(n) = self.clamp_warning.ready() {
+                    rosrust::ros_warn!(
+                        "cmd_vel ({}, {}) is beyond the limits, clamped to ({}, {}){}",
+                        linear,
+                        angular,
+                        l,
+                        a,
+                        suppressed(n)
+                    );
+                }
+            }
+            CommandStatus::Ignored => {
+                if let Some(n) = self.nan_warning.ready() {
+                    rosrust::ros_warn!(
+                        "cmd_vel ({}, {}) is not finite, ignored (the previous command stays){}",
+                        linear,
+                        angular,
+                        suppressed(n)
+                    );
+                }
+            }
+        }
+    }
+
+    // ----- publishing -----
+
+    /// Everything a client needs after a step or a reset, one stamp, in the
+    /// documented order.
+    fn publish_observation(&mut self) -> Result<(), RosError> {
+        let stamp = time_from_nanos(self.sim.time_nanos());
+        self.publish_clock(stamp)?;
+        self.publish_odometry(stamp)?;
+        self.publish_scan(stamp)?;
+        self.publish_model_states(stamp)
+    }
+
+    fn publish_clock(&mut self, stamp: rosrust::Time) -> Result<(), RosError> {
+        self.out.clock.publish_with(|_| Clock { clock: stamp })?;
+        Ok(())
+    }
+
+    /// `odom`, `joint_states` and `tf` (in that order), and the trajectory.
+    fn publish_odometry(&mut self, stamp: rosrust::Time) -> Result<(), RosError> {
+        let odom = self.sim.odometry();
+        let cov = diff_drive_covariance();
+        let (odom_frame, base_frame) = (&self.odom_frame, &self.base_frame);
+        self.out.odom.publish_with(|seq| Odometry {
+            header: header(seq, stamp, odom_frame),
+            child_frame_id: base_frame.clone(),
+            pose: PoseWithCovariance {
+                pose: pose_from_pose2(odom.pose),
+                covariance: cov,
+            },
+            twist: TwistWithCovariance {
+                twist: twist_from_planar(odom.linear, 0.0, odom.angular),
+                covariance: cov,
+            },
+        })?;
+
+        let wheels = self.sim.wheel_states();
+        let state = |w: &Option<usize>| w.map_or((0.0, 0.0), |i| wheels[i]);
+        let frames = &self.frames;
+        let wheel_of_joint = &self.wheel_of_joint;
+        self.out.joints.publish_with(|seq| JointState {
+            header: header(seq, stamp, ""),
+            name: frames.moving.iter().map(|j| j.name.clone()).collect(),
+            position: wheel_of_joint.iter().map(|w| state(w).0).collect(),
+            velocity: wheel_of_joint.iter().map(|w| state(w).1).collect(),
+            effort: vec![],
+        })?;
+
+        let publish_odom_tf = self.publish_odom_tf;
+        self.out.tf.publish_with(|seq| {
+            let mut transforms = Vec::with_capacity(frames.moving.len() + 1);
+            if publish_odom_tf {
+                transforms.push(stamped(seq, stamp, odom_frame, base_frame, &isometry_from_pose2(odom.pose)));
+            }
+            for (j, w) in frames.moving.iter().zip(wheel_of_joint) {
+                transforms.push(stamped(seq, stamp, &j.parent, &j.child, &j.transform(state(w).0)));
+            }
+            TFMessage { transforms }
+        })?;
+
+        let p = self.sim.robot_pose();
+        if self.trajectory.push(p.x, p.y) {
+            self.trajectory_grew = true;
+        }
+        Ok(())
+    }
+
+    fn publish_scan(&mut self, stamp: rosrust::Time) -> Result<(), RosError> {
+        let (Some(outlet), Some(laser)) = (self.out.scan.as_mut(), self.laser.as_ref()) else {
+            return Ok(());
+        };
+        if !outlet.wanted() {
+            return Ok(());
+        }
+        let s = self.sim.scan();
+        let frame = &laser.frame;
+        outlet.publish_with(|seq| LaserScan {
+            header: header(seq, stamp, frame),
+            angle_min: s.angle_min,
+            angle_max: s.angle_max,
+            angle_increment: s.angle_increment,
+            time_increment: s.time_increment,
+            scan_time: s.scan_time,
+            range_min: s.range_min,
+            range_max: s.range_max,
+            intensities: vec![0.0; s.ranges.len()],
+            ranges: s.ranges.iter().map(|&r| laser_range(r)).collect(),
+        })?;
+        Ok(())
+    }
+
+    fn publish_model_states(&mut self, _stamp: rosrust::Time) -> Result<(), RosError> {
+        if !self.out.model_states.wanted() {
+            return Ok(());
+        }
+        let mut msg = ModelStates::default();
+        for (name, pose) in self.sim.models() {
+            msg.name.push(name.to_string());
+            msg.pose.push(pose_from_isometry(&pose));
+            msg.twist.push(Twist::default());
+        }
+        let p = self.sim.robot_pose();
+        let (v, w) = self.sim.robot_twist();
+        msg.name.push(self.robot_name.clone());
+        msg.pose.push(pose_from_pose2(p));
+        msg.twist.push(world_twist(p.yaw, v, w));
+        self.out.model_states.publish_with(|_| msg)?;
+        Ok(())
+    }
+
+    fn publish_static_tf(&mut self) -> Result<(), RosError> {
+        let frames = &self.frames;
+        self.out.tf_static.publish_with(|seq| TFMessage {
+            transforms: frames
+                .fixed
+                .iter()
+                .map(|f| stamped(seq, rosrust::Time::default(), &f.parent, &f.child, &f.transform))
+                .collect(),
+        })?;
+        Ok(())
+    }
+
+    /// Republishes the scene when models changed, or (at most
+    /// `~marker_rate` times per wall second) when the trajectory grew.
+    fn maybe_publish_markers(&mut self) -> Result<(), RosError> {
+        let due = match self.markers_sent {
+            None => true,
+            Some(t) => {
+                self.markers_dirty
+                    || (self.trajectory_grew && t.elapsed().as_secs_f64() >= 1.0 / self.params.marker_rate)
+            }
+        };
+        if !due {
+            return Ok(());
+        }
+        let scene = self.scene();
+        self.out.markers.publish_with(|_| scene)?;
+        self.markers_sent = Some(Instant::now());
+        self.markers_dirty = false;
+        self.trajectory_grew = false;
+        Ok(())
+    }
+
+    fn scene(&self) -> MarkerArray {
+        let shapes = |m: &model::WorldModel| {
+            if m.visuals.is_empty() {
+                m.collisions.clone()
+            } else {
+                m.visuals.clone()
+            }
+        };
+        let owned: Vec<(String, Isometry3<f64>, Vec<model::PlacedShape>)> = self
+            .sim
+            .models()
+            .filter_map(|(name, pose)| self.sim.model(name).map(|m| (name.to_string(), pose, shapes(m))))
+            .collect();
+        let obstacles: Vec<DrawnModel<'_>> = owned
+            .iter()
+            .filter(|(name, _, _)| name != GOAL_MODEL)
+            .map(|(name, pose, s)| DrawnModel {
+                name,
+                pose: *pose,
+                shapes: s,
+            })
+            .collect();
+        let goal = owned
+            .iter()
+            .find(|(name, _, _)| name == GOAL_MODEL)
+            .map(|(name, pose, s)| {
+                Goal::Model(DrawnModel {
+                    name,
+                    pose: *pose,
+                    shapes: s,
+                })
+            })
+            .or_else(|| self.params.goal.map(Goal::Point));
+        markers::scene(&self.odom_frame, &obstacles, goal.as_ref(), &self.trajectory)
+    }
+
+    // ----- services -----
+
+    /// After a reset or a teleport: clear the line, redraw, and in lockstep
+    /// hand the client its first observation.
+    fn after_jump(&mut self) {
+        self.trajectory.clear();
+        self.markers_dirty = true;
+        self.time_jumped = true;
+        if self.mode == Mode::Lockstep {
+            if let Err(e) = self.publish_observation() {
+                rosrust::ros_err!("sim_node: {}", e);
+            }
+        }
+    }
+
+    fn reset_simulation(&mut self) {
+        self.sim.reset();
+        self.after_jump();
+    }
+
+    fn reset_world(&mut self) {
+        self.sim.reset_world();
+        self.after_jump();
+    }
+
+    /// A frame named by a service's `reference_frame` or
+    /// `relative_entity_name`: empty, `world` or `map` is the world, else a
+    /// model (the robot included).
+    fn reference(&self, name: &str) -> Option<Isometry3<f64>> {
+        match name {
+            "" | "world" | "map" => Some(Isometry3::identity()),
+            n if n == self.robot_name => Some(isometry_from_pose2(self.sim.robot_pose())),
+            n => self.sim.model(n).map(|m| m.pose),
+        }
+    }
+
+    fn set_model_state(&mut self, s: &super::gazebo_msgs::ModelState) -> SetModelStateRes {
+        let fail = |status_message: String| SetModelStateRes {
+            success: false,
+            status_message,
+        };
+        let Some(reference) = self.reference(&s.reference_frame) else {
+            return fail(format!(
+                "SetModelState: reference frame [{}] is not world, map or a model",
+                s.reference_frame
+            ));
+        };
+        let pose = match isometry_from_pose(&s.pose, "model_state.pose") {
+            Ok(p) => reference * p,
+            Err(e) => return fail(format!("SetModelState: {e}")),
+        };
+        if s.model_name == self.robot_name {
+            self.sim.set_robot_pose(pose2_from_isometry(&pose));
+            self.after_jump();
+        } else if let Err(e) = self.sim.set_model_pose(&s.model_name, pose) {
+            return fail(format!("SetModelState: {e}"));
+        } else {
+            self.markers_dirty = true;
+        }
+        let t = &s.twist;
+        let moving = [t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z]
+            .iter()
+            .any(|v| *v != 0.0);
+        SetModelStateRes {
+            success: true,
+            status_message: if moving {
+                "SetModelState: set model state done (twist ignored: models here move only by their drive)".into()
+            } else {
+                "SetModelState: set model state done".into()
+            },
+        }
+    }
+
+    fn get_model_state(&mut self, name: &str, relative: &str) -> GetModelStateRes {
+        self.get_state_requests = self.get_state_requests.wrapping_add(1);
+        let mut res = GetModelStateRes {
+            header: header(self.get_state_requests, time_from_nanos(self.sim.time_nanos()), relative),
+            ..Default::default()
+        };
+        let Some(reference) = self.reference(relative) else {
+            res.status_message = format!("GetModelState: reference relative_entity_name [{relative}] does not exist");
+            return res;
+        };
+        let (pose, twist) = if name == self.robot_name {
+            let p = self.sim.robot_pose();
+            let (v, w) = self.sim.robot_twist();
+            (isometry_from_pose2(p), world_twist(p.yaw, v, w))
+        } else if let Some(m) = self.sim.model(name) {
+            (m.pose, Twist::default())
+        } else {
+            res.status_message = format!("GetModelState: model [{name}] does not exist");
+            return res;
+        };
+        let inv = reference.inverse();
+        let rel = inv * pose;
+        let lin = inv.rotation * nalgebra::Vector3::new(twist.linear.x, twist.linear.y, twist.linear.z);
+        let ang = inv.rotation * nalgebra::Vector3::new(twist.angular.x, twist.angular.y, twist.angular.z);
+        res.pose = pose_from_isometry(&rel);
+        res.twist.linear = rosrust_msg::geometry_msgs::Vector3 { x: lin.x, y: lin.y, z: lin.z };
+        res.twist.angular = rosrust_msg::geometry_msgs::Vector3 { x: ang.x, y: ang.y, z: ang.z };
+        res.success = true;
+        res.status_message = "GetModelState: got properties".into();
+        res
+    }
+
+    fn spawn_sdf_model(&mut self, req: &super::gazebo_msgs::SpawnModelReq) -> SpawnModelRes {
+        let fail = |status_message: String| SpawnModelRes {
+            success: false,
+            status_message,
+        };
+        let Some(reference) = self.reference(&req.reference_frame) else {
+            return fail(format!(
+                "SpawnModel: reference frame [{}] is not world, map or a model",
+                req.reference_frame
+            ));
+        };
+        let initial = match isometry_from_pose(&req.initial_pose, "initial_pose") {
+            Ok(p) => p,
+            Err(e) => return fail(format!("SpawnModel: {e}")),
+        };
+        let name = (!req.model_name.is_empty()).then_some(req.model_name.as_str());
+        let mut m = match model::parse_sdf_model(&req.model_xml, name, &self.search) {
+            Ok(m) => m,
+            Err(e) => return fail(format!("SpawnModel: {e}")),
+        };
+        if m.name == self.robot_name {
+            return fail(format!("SpawnModel: Failure - model name {} already exists.", m.name));
+        }
+        // As gazebo_ros: the initial pose is applied on top of the pose the
+        // model's own XML gives.
+        m.pose = reference * initial * m.pose;
+        if let Err(e) = self.sim.add_model(&m) {
+            return fail(format!("SpawnModel: {e}"));
+        }
+        self.markers_dirty = true;
+        SpawnModelRes {
+            success: true,
+            status_message: "SpawnModel: Successfully spawned entity".into(),
+        }
+    }
+
+    fn delete_model(&mut self, name: &str) -> DeleteModelRes {
+        if name == self.robot_name {
+            return DeleteModelRes {
+                success: false,
+                status_message: format!("DeleteModel: [{name}] is the simulated robot and cannot be deleted"),
+            };
+        }
+        match self.sim.remove_model(name) {
+            Ok(()) => {
+                self.markers_dirty = true;
+                DeleteModelRes {
+                    success: true,
+                    status_message: format!("DeleteModel: successfully deleted model [{name}]"),
+                }
+            }
+            Err(e) => DeleteModelRes {
+                success: false,
+                status_message: format!("DeleteModel: {e}"),
+            },
+        }
+    }
+}
+
+fn header(seq: u32, stamp: rosrust::Time, frame: &str) -> Header {
+    Header {
+        seq,
+        stamp,
+        frame_id: frame.to_string(),
+    }
+}
+
+fn stamped(seq: u32, stamp: rosrust::Time, parent: &str, child: &str, iso: &Isometry3<f64>) -> TransformStamped {
+    TransformStamped {
+        header: header(seq, stamp, parent),
+        child_frame_id: child.to_string(),
+        transform: transform_from_isometry(iso),
+    }
+}
+
+fn suppressed(n: u64) -> String {
+    if n == 0 {
+        String::new()
+    } else {
+        format!(" ({n} more since the last warning)")
+    }
+}
