@@ -26,6 +26,10 @@ pub enum RosError {
     /// The simulator refused a robot, world or request.
     #[error(transparent)]
     Sim(#[from] crate::sim::SimError),
+    /// The learner refused a model file or an observation (its error names
+    /// the file, or the field and value).
+    #[error(transparent)]
+    Rl(#[from] crate::rl::RlError),
     /// A message field that cannot be used (non-finite pose, bad quaternion).
     #[error("{field}: {reason}")]
     BadMessage { field: String, reason: String },

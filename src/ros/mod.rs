@@ -1,12 +1,13 @@
-//! Everything that touches rosrust: message conversion, parameters, and the
-//! simulator node's publishers and services. Nothing below `src/ros/` sees a
-//! ROS type.
+//! Everything that touches rosrust: message conversion, parameters, the
+//! simulator node's publishers and services, and `navigate_node`. Nothing
+//! below `src/ros/` sees a ROS type.
 
 pub mod bench;
 pub mod convert;
 pub mod error;
 pub mod gazebo_msgs;
 pub mod markers;
+pub mod navigate;
 pub mod params;
 pub mod publish;
 pub mod robot_frames;
