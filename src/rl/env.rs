@@ -33,20 +33,36 @@ pub struct Observation {
 /// A robot that can be reset to a start pose and driven one control period at
 /// a time. Implemented by the ROS environment client and by the in-process
 /// simulator wrapper.
+///
+/// A step is split in two so that the trainer can learn while a remote
+/// simulator steps: [`start_step`](Self::start_step) sends the command and
+/// returns at once, [`finish_step`](Self::finish_step) waits for the
+/// observation at the end of the period. [`step`](Self::step) does both.
 pub trait RobotEnv {
     /// Places the robot at `start` (world frame) with the goal at `goal`
     /// (x, y in metres) and returns the first observation.
     fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<Observation, EnvError>;
-    /// Applies the command (linear m/s, angular rad/s) for one control period
-    /// and returns the observation at its end.
-    fn step(&mut self, linear: f64, angular: f64) -> Result<Observation, EnvError>;
+    /// Applies the command (linear m/s, angular rad/s) for the next control
+    /// period, without waiting for its end.
+    fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), EnvError>;
+    /// Waits for the end of the period started by the last `start_step` and
+    /// returns the observation then.
+    fn finish_step(&mut self) -> Result<Observation, EnvError>;
+    /// One whole control period.
+    fn step(&mut self, linear: f64, angular: f64) -> Result<Observation, EnvError> {
+        self.start_step(linear, angular)?;
+        self.finish_step()
+    }
 }
 
 impl<E: RobotEnv + ?Sized> RobotEnv for &mut E {
     fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<Observation, EnvError> {
         (**self).reset(start, goal)
     }
-    fn step(&mut self, linear: f64, angular: f64) -> Result<Observation, EnvError> {
-        (**self).step(linear, angular)
+    fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), EnvError> {
+        (**self).start_step(linear, angular)
+    }
+    fn finish_step(&mut self) -> Result<Observation, EnvError> {
+        (**self).finish_step()
     }
 }

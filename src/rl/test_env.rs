@@ -18,6 +18,7 @@ pub(crate) struct KinematicEnv {
     pub radius: f64,
     pub rays: usize,
     pub range_max: f32,
+    pending: Option<(f64, f64)>,
 }
 
 impl KinematicEnv {
@@ -32,6 +33,7 @@ impl KinematicEnv {
             radius: 0.105,
             rays: 72,
             range_max: 3.5,
+            pending: None,
         }
     }
 
@@ -108,7 +110,15 @@ impl RobotEnv for KinematicEnv {
         Ok(self.observe())
     }
 
-    fn step(&mut self, v: f64, w: f64) -> Result<Observation, EnvError> {
+    fn start_step(&mut self, v: f64, w: f64) -> Result<(), EnvError> {
+        self.pending = Some((v, w));
+        Ok(())
+    }
+
+    fn finish_step(&mut self) -> Result<Observation, EnvError> {
+        let Some((v, w)) = self.pending.take() else {
+            return Err(EnvError::InvalidObservation { reason: "finish_step without start_step".into() });
+        };
         let dt = self.period;
         let th = self.pose.yaw;
         if w.abs() > 1e-9 {

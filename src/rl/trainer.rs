@@ -275,15 +275,21 @@ impl Trainer {
             }
             let a = self.agent.act(&self.state)?;
             let (v, w) = self.logic.actions().command(a)?;
-            let obs = env.step(v, w)?;
-            let f = self.logic.observe(&obs, goal, &mut self.next_state)?;
-            let j = self.logic.judge(&f, obs.collided);
-            self.agent
-                .observe(&self.state, a, j.reward as f32, &self.next_state, j.terminal.is_some())?;
+            // Learn while the environment steps: a remote simulator (ROS
+            // lockstep) computes the period on the other core meanwhile. The
+            // learning step samples the replay before this step's transition
+            // is stored; that ordering is the same for every environment, so
+            // runs stay deterministic.
+            env.start_step(v, w)?;
             if let Some(s) = self.agent.learn()? {
                 loss_sum += s.loss as f64;
                 loss_n += 1;
             }
+            let obs = env.finish_step()?;
+            let f = self.logic.observe(&obs, goal, &mut self.next_state)?;
+            let j = self.logic.judge(&f, obs.collided);
+            self.agent
+                .observe(&self.state, a, j.reward as f32, &self.next_state, j.terminal.is_some())?;
             steps += 1;
             ret += j.reward;
             path_len += dist(&pose, &obs.pose);
