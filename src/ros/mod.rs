@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod convert;
+pub mod env_client;
 pub mod error;
 pub mod gazebo_msgs;
 pub mod markers;

@@ -1,0 +1,412 @@
+//! The trainer's environment over ROS: [`RobotEnv`] implemented with the
+//! topics and services a Gazebo training script uses, so the learner talks to
+//! `sim_node` (or Gazebo) exactly as the paper's agent talks to Gazebo.
+//!
+//! Per step, on persistent topic connections: publish `cmd_vel`, then wait for
+//! the next `scan` and an `odom` at least as new. In `sim_node`'s lockstep mode
+//! the pair carries one stamp, exactly one control period later; in realtime
+//! mode (and with Gazebo) the next scan arrives at the laser rate and the
+//! newest odometry goes with it. Per episode, on services (a new TCP connection
+//! each, about 0.3 ms, so never per step): `/gazebo/set_model_state` teleports
+//! the robot to the start and moves the goal model, which is spawned once with
+//! `/gazebo/spawn_sdf_model`.
+//!
+//! Collisions: the client reports no contacts (`Observation::collided` is
+//! `false`); the paper's rule (minimum laser range below `c_o`) ends the
+//! episode. For a round footprint with the laser at its centre covering the
+//! front 180 degrees and a robot that always drives forwards, the two agree.
+//!
+//! A simulator that stops answering is reported (a warning naming the topic
+//! every `warn_after_s`); the step fails with [`EnvError::Timeout`] after
+//! `give_up_after_s`, and the train node waits for the simulator to come back
+//! and runs the episode again.
+
+use super::convert::{pose_from_pose2, pose2_from_isometry, isometry_from_pose, secs_from_time};
+use super::gazebo_msgs::{ModelState, SetModelState, SetModelStateReq, SpawnModel, SpawnModelReq};
+use crate::model::Pose2;
+use crate::rl::{EnvError, Observation, RobotEnv};
+use rosrust_msg::geometry_msgs::Twist;
+use rosrust_msg::nav_msgs::Odometry;
+use rosrust_msg::sensor_msgs::LaserScan;
+use rosrust_msg::std_srvs::{Empty, EmptyReq};
+use serde::{Deserialize, Serialize};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+/// How the robot is put back at the start of an episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ResetMethod {
+    /// `/gazebo/set_model_state` on the robot: simulated time keeps running.
+    SetModelState,
+    /// `/gazebo/reset_simulation` (time back to 0, robot at its spawn pose),
+    /// then `set_model_state` to the episode's start.
+    ResetSimulation,
+}
+
+/// Options of [`RosEnv`] (`~env/...` parameters of `train_node`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RosEnvConfig {
+    /// Velocity command topic (default: `cmd_vel`, relative to the node's
+    /// namespace like every name here).
+    pub cmd_vel_topic: String,
+    /// Laser topic (default: `scan`).
+    pub scan_topic: String,
+    /// Odometry topic (default: `odom`).
+    pub odom_topic: String,
+    /// Namespace of the Gazebo services (default: `gazebo`, resolved in the
+    /// node's namespace, so `ns:=env0` gives `/env0/gazebo/...`).
+    pub gazebo_ns: String,
+    /// The robot's model name in the simulator (default: `pro_dueling_burger`,
+    /// the URDF's name, which sim_node uses unless `~robot_name` says
+    /// otherwise).
+    pub robot_model: String,
+    /// Name of the goal marker model (default: `goal`, drawn as a grey box).
+    pub goal_model: String,
+    /// SDF of the goal model, spawned when it does not exist yet (default:
+    /// empty = a 0.2 m grey box without collision).
+    pub goal_sdf: String,
+    /// How episodes start (default: `set_model_state`).
+    pub reset: ResetMethod,
+    /// `true` when the simulator runs in lockstep (default: `true`): no stop
+    /// command is sent before a teleport, since in lockstep every `cmd_vel`
+    /// advances time.
+    pub lockstep: bool,
+    /// Seconds of silence after which a warning names the silent topic
+    /// (default: `2.0`).
+    pub warn_after_s: f64,
+    /// Seconds of silence after which the step fails (default: `30.0`).
+    pub give_up_after_s: f64,
+    /// How close (m, rad) the odometry must be to the start pose after a
+    /// teleport to count as the episode's first observation (default: `0.01`).
+    pub reset_tolerance: f64,
+}
+
+impl Default for RosEnvConfig {
+    fn default() -> Self {
+        Self {
+            cmd_vel_topic: "cmd_vel".into(),
+            scan_topic: "scan".into(),
+            odom_topic: "odom".into(),
+            gazebo_ns: "gazebo".into(),
+            robot_model: "pro_dueling_burger".into(),
+            goal_model: "goal".into(),
+            goal_sdf: String::new(),
+            reset: ResetMethod::SetModelState,
+            lockstep: true,
+            warn_after_s: 2.0,
+            give_up_after_s: 30.0,
+            reset_tolerance: 0.01,
+        }
+    }
+}
+
+/// The default goal model: a grey 0.2 m box the laser does not see.
+fn default_goal_sdf(name: &str) -> String {
+    format!(
+        "<sdf version='1.6'><model name='{name}'><static>true</static><link name='link'>\
+         <visual name='visual'><geometry><box><size>0.2 0.2 0.2</size></box></geometry>\
+         <material><ambient>0.5 0.5 0.5 1</ambient><diffuse>0.5 0.5 0.5 1</diffuse></material>\
+         </visual></link></model></sdf>"
+    )
+}
+
+/// The latest messages, filled by rosrust's callback threads.
+#[derive(Default)]
+struct Inbox {
+    scan: Option<LaserScan>,
+    scans: u64,
+    /// Stamp (s) and pose of the newest odometry.
+    odom: Option<(f64, Pose2)>,
+    odoms: u64,
+}
+
+struct Shared {
+    inbox: Mutex<Inbox>,
+    arrived: Condvar,
+}
+
+impl Shared {
+    fn lock(&self) -> MutexGuard<'_, Inbox> {
+        // A panicking callback thread cannot leave the inbox half-written
+        // (every field is assigned whole), so a poisoned lock is still usable.
+        self.inbox.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// The environment client. Construct after `rosrust::init`.
+pub struct RosEnv {
+    cfg: RosEnvConfig,
+    shared: Arc<Shared>,
+    cmd: rosrust::Publisher<Twist>,
+    _scan_sub: rosrust::Subscriber,
+    _odom_sub: rosrust::Subscriber,
+    /// Scans counted when the current step was sent.
+    sent_at_scan: Option<u64>,
+    goal_placed: Option<[f64; 2]>,
+}
+
+fn backend(message: String) -> EnvError {
+    EnvError::Backend { backend: "ros".into(), message }
+}
+
+fn near(a: Pose2, b: Pose2, tol: f64) -> bool {
+    let dyaw = crate::sim::wrap_angle(a.yaw - b.yaw);
+    (a.x - b.x).abs() <= tol && (a.y - b.y).abs() <= tol && dyaw.abs() <= tol
+}
+
+impl RosEnv {
+    /// Subscribes and advertises. Does not wait for the simulator: the first
+    /// reset does, with warnings.
+    pub fn new(cfg: RosEnvConfig) -> Result<Self, EnvError> {
+        let shared = Arc::new(Shared { inbox: Mutex::new(Inbox::default()), arrived: Condvar::new() });
+        let s = Arc::clone(&shared);
+        let scan_sub = rosrust::subscribe(&cfg.scan_topic, 10, move |m: LaserScan| {
+            let mut inbox = s.lock();
+            inbox.scan = Some(m);
+            inbox.scans += 1;
+            drop(inbox);
+            s.arrived.notify_all();
+        })
+        .map_err(|e| backend(format!("cannot subscribe to {}: {e}", cfg.scan_topic)))?;
+        let s = Arc::clone(&shared);
+        let odom_sub = rosrust::subscribe(&cfg.odom_topic, 10, move |m: Odometry| {
+            let Ok(iso) = isometry_from_pose(&m.pose.pose, "odom.pose.pose") else {
+                return; // a non-finite pose is not an observation; the step waits on
+            };
+            let mut inbox = s.lock();
+            inbox.odom = Some((secs_from_time(m.header.stamp), pose2_from_isometry(&iso)));
+            inbox.odoms += 1;
+            drop(inbox);
+            s.arrived.notify_all();
+        })
+        .map_err(|e| backend(format!("cannot subscribe to {}: {e}", cfg.odom_topic)))?;
+        let cmd = rosrust::publish(&cfg.cmd_vel_topic, 10)
+            .map_err(|e| backend(format!("cannot advertise {}: {e}", cfg.cmd_vel_topic)))?;
+        Ok(Self {
+            cfg,
+            shared,
+            cmd,
+            _scan_sub: scan_sub,
+            _odom_sub: odom_sub,
+            sent_at_scan: None,
+            goal_placed: None,
+        })
+    }
+
+    fn service(&self, name: &str) -> String {
+        format!("{}/{}", self.cfg.gazebo_ns.trim_end_matches('/'), name)
+    }
+
+    /// Waits (with a warning every `warn_after_s`) until the simulator's
+    /// services answer; gives up after `give_up_after_s`.
+    pub fn wait_for_simulator(&self) -> Result<(), EnvError> {
+        let name = self.service("set_model_state");
+        let t0 = Instant::now();
+        loop {
+            let left = self.cfg.give_up_after_s - t0.elapsed().as_secs_f64();
+            if left <= 0.0 {
+                return Err(EnvError::Timeout { what: format!("service {name}"), waited_s: self.cfg.give_up_after_s });
+            }
+            let slice = Duration::from_secs_f64(self.cfg.warn_after_s.min(left).max(0.05));
+            if rosrust::wait_for_service(&name, Some(slice)).is_ok() {
+                return Ok(());
+            }
+            if !rosrust::is_ok() {
+                return Err(backend("ROS is shutting down".into()));
+            }
+            rosrust::ros_warn!(
+                "train_node: no simulator: service {} has not answered for {:.0} s (is sim_node running?)",
+                name,
+                t0.elapsed().as_secs_f64()
+            );
+        }
+    }
+
+    fn set_model_state(&self, model: &str, pose: Pose2, z: f64) -> Result<bool, EnvError> {
+        let name = self.service("set_model_state");
+        let client = rosrust::client::<SetModelState>(&name)
+            .map_err(|e| backend(format!("service {name}: {e}")))?;
+        let mut p = pose_from_pose2(pose);
+        p.position.z = z;
+        let req = SetModelStateReq {
+            model_state: ModelState {
+                model_name: model.into(),
+                pose: p,
+                twist: Twist::default(),
+                reference_frame: "world".into(),
+            },
+        };
+        match client.req(&req) {
+            Ok(Ok(res)) => Ok(res.success),
+            Ok(Err(e)) => Err(backend(format!("{name} refused: {e}"))),
+            Err(e) => Err(backend(format!("{name} failed: {e}"))),
+        }
+    }
+
+    fn place_goal(&mut self, goal: [f64; 2]) -> Result<(), EnvError> {
+        if self.goal_placed == Some(goal) {
+            return Ok(());
+        }
+        let model = self.cfg.goal_model.clone();
+        let pose = Pose2::new(goal[0], goal[1], 0.0);
+        if !self.set_model_state(&model, pose, 0.1)? {
+            let name = self.service("spawn_sdf_model");
+            let client = rosrust::client::<SpawnModel>(&name)
+                .map_err(|e| backend(format!("service {name}: {e}")))?;
+            let xml = if self.cfg.goal_sdf.is_empty() { default_goal_sdf(&model) } else { self.cfg.goal_sdf.clone() };
+            let mut initial_pose = pose_from_pose2(pose);
+            initial_pose.position.z = 0.1;
+            let req = SpawnModelReq {
+                model_name: model.clone(),
+                model_xml: xml,
+                robot_namespace: String::new(),
+                initial_pose,
+                reference_frame: "world".into(),
+            };
+            match client.req(&req) {
+                Ok(Ok(res)) if res.success => {}
+                Ok(Ok(res)) => return Err(backend(format!("{name}: cannot spawn goal model '{model}': {}", res.status_message))),
+                Ok(Err(e)) => return Err(backend(format!("{name} refused: {e}"))),
+                Err(e) => return Err(backend(format!("{name} failed: {e}"))),
+            }
+        }
+        self.goal_placed = Some(goal);
+        Ok(())
+    }
+
+    /// Waits until `done` accepts the inbox, warning while the topics are
+    /// silent and failing after `give_up_after_s`.
+    fn wait_until(&self, what: &str, mut done: impl FnMut(&Inbox) -> bool) -> Result<Observation, EnvError> {
+        let t0 = Instant::now();
+        let mut next_warning = self.cfg.warn_after_s;
+        let mut inbox = self.shared.lock();
+        loop {
+            if done(&inbox) {
+                let scan = inbox.scan.clone().ok_or_else(|| EnvError::InvalidObservation { reason: "no scan".into() })?;
+                let (_, pose) = inbox.odom.ok_or_else(|| EnvError::InvalidObservation { reason: "no odometry".into() })?;
+                return Ok(Observation {
+                    time: secs_from_time(scan.header.stamp),
+                    ranges: scan.ranges,
+                    angle_min: scan.angle_min,
+                    angle_increment: scan.angle_increment,
+                    range_max: scan.range_max,
+                    pose,
+                    collided: false,
+                });
+            }
+            let waited = t0.elapsed().as_secs_f64();
+            if waited >= self.cfg.give_up_after_s {
+                return Err(EnvError::Timeout { what: what.into(), waited_s: waited });
+            }
+            if waited >= next_warning {
+                rosrust::ros_warn!(
+                    "train_node: waited {:.0} s for {} (topics {} and {}; is the simulator running or paused?)",
+                    waited,
+                    what,
+                    self.cfg.scan_topic,
+                    self.cfg.odom_topic
+                );
+                next_warning += self.cfg.warn_after_s;
+            }
+            if !rosrust::is_ok() {
+                return Err(backend("ROS is shutting down".into()));
+            }
+            let slice = Duration::from_millis(100);
+            inbox = self.shared.arrived.wait_timeout(inbox, slice).map(|(g, _)| g).unwrap_or_else(|p| p.into_inner().0);
+        }
+    }
+
+    fn send(&self, linear: f64, angular: f64) -> Result<(), EnvError> {
+        let mut t = Twist::default();
+        t.linear.x = linear;
+        t.angular.z = angular;
+        self.cmd.send(t).map_err(|e| backend(format!("cannot publish {}: {e}", self.cfg.cmd_vel_topic)))
+    }
+}
+
+impl RobotEnv for RosEnv {
+    fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<Observation, EnvError> {
+        self.sent_at_scan = None;
+        if !self.cfg.lockstep {
+            self.send(0.0, 0.0)?;
+        }
+        self.place_goal(goal)?;
+        if self.cfg.reset == ResetMethod::ResetSimulation {
+            let name = self.service("reset_simulation");
+            let client = rosrust::client::<Empty>(&name).map_err(|e| backend(format!("service {name}: {e}")))?;
+            client
+                .req(&EmptyReq {})
+                .map_err(|e| backend(format!("{name} failed: {e}")))?
+                .map_err(|e| backend(format!("{name} refused: {e}")))?;
+        }
+        let before = self.shared.lock().scans;
+        let model = self.cfg.robot_model.clone();
+        if !self.set_model_state(&model, start, 0.0)? {
+            return Err(backend(format!(
+                "set_model_state: the simulator has no model '{model}' (set ~env/robot_model)"
+            )));
+        }
+        // The first observation: a scan sent after the teleport with odometry
+        // at the start pose (sim_node in lockstep publishes one at once; in
+        // realtime the next scan comes within a laser period).
+        let tol = self.cfg.reset_tolerance;
+        self.wait_until("the first scan after the teleport", |i| {
+            i.scans > before && i.odom.is_some_and(|(_, p)| near(p, start, tol))
+        })
+    }
+
+    fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), EnvError> {
+        self.sent_at_scan = Some(self.shared.lock().scans);
+        self.send(linear, angular)
+    }
+
+    fn finish_step(&mut self) -> Result<Observation, EnvError> {
+        let Some(sent) = self.sent_at_scan.take() else {
+            return Err(EnvError::InvalidObservation { reason: "finish_step without start_step".into() });
+        };
+        let lockstep = self.cfg.lockstep;
+        // Lockstep: odometry with the scan's stamp (published just before it,
+        // on another connection, so it may arrive just after). Realtime: the
+        // newest odometry at the time of the scan.
+        self.wait_until("the scan after a command", |i| {
+            if i.scans <= sent {
+                return false;
+            }
+            let stamp = i.scan.as_ref().map_or(f64::INFINITY, |s| secs_from_time(s.header.stamp));
+            !lockstep || i.odom.is_some_and(|(t, _)| t >= stamp)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn config_defaults_and_yaml() {
+        let c: RosEnvConfig = serde_yaml_ng::from_str("reset: reset_simulation\nlockstep: false\n").unwrap();
+        assert_eq!(c.reset, ResetMethod::ResetSimulation);
+        assert!(!c.lockstep);
+        assert_eq!(c.scan_topic, "scan");
+        assert!(serde_yaml_ng::from_str::<RosEnvConfig>("scan_topik: x\n").is_err());
+    }
+
+    #[test]
+    fn teleport_tolerance_wraps_yaw() {
+        let a = Pose2::new(1.0, 2.0, std::f64::consts::PI - 0.001);
+        let b = Pose2::new(1.0, 2.0, -std::f64::consts::PI + 0.001);
+        assert!(near(a, b, 0.01));
+        assert!(!near(a, Pose2::new(1.02, 2.0, a.yaw), 0.01));
+    }
+
+    #[test]
+    fn the_default_goal_parses_as_an_sdf_model_without_collision() {
+        let search = crate::model::ModelSearchPath::new(vec![], vec![]);
+        let m = crate::model::parse_sdf_model(&default_goal_sdf("goal"), None, &search).unwrap();
+        assert_eq!(m.name, "goal");
+        assert!(m.collisions.is_empty());
+        assert_eq!(m.visuals.len(), 1);
+    }
+}
