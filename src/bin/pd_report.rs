@@ -18,7 +18,8 @@ use pro_dueling::report::{
 };
 use std::path::PathBuf;
 
-const USAGE: &str = "usage: pd_report summary|plot|compare|table|bound [--options FILE.yaml] [--out PATH] ARGS...
+const USAGE: &str =
+    "usage: pd_report summary|plot|compare|table|bound [--options FILE.yaml] [--out PATH] ARGS...
   summary RUN_DIR...             (re)write RUN/summary.json
   plot RUN_DIR...                summary.json and RUN/plots/*.png for each run
   compare --out DIR RUN_DIR...   comparison figures and DIR/table.md across runs
@@ -71,17 +72,30 @@ fn parse() -> Result<Args> {
 fn load_all(args: &Args) -> Result<Vec<LoadedRun>> {
     args.paths
         .iter()
-        .map(|p| LoadedRun::load(p, &args.options).with_context(|| format!("loading run {}", p.display())))
+        .map(|p| {
+            LoadedRun::load(p, &args.options)
+                .with_context(|| format!("loading run {}", p.display()))
+        })
         .collect()
 }
 
 fn one_line(r: &LoadedRun) -> String {
     let s = &r.summary;
-    let pct = |x: Option<f64>| x.map(|v| format!("{:.0} %", v * 100.0)).unwrap_or_else(|| "-".into());
+    let pct = |x: Option<f64>| {
+        x.map(|v| format!("{:.0} %", v * 100.0))
+            .unwrap_or_else(|| "-".into())
+    };
     let greedy = s
         .greedy
         .as_ref()
-        .map(|g| format!("{} steps {:.2} m ({})", g.steps, g.metres, g.outcome.map(|o| o.as_str()).unwrap_or("?")))
+        .map(|g| {
+            format!(
+                "{} steps {:.2} m ({})",
+                g.steps,
+                g.metres,
+                g.outcome.map(|o| o.as_str()).unwrap_or("?")
+            )
+        })
         .unwrap_or_else(|| "no eval path".into());
     let bound = s
         .shortest_path
@@ -114,7 +128,8 @@ fn run() -> Result<()> {
         }
         "plot" => {
             for p in &args.paths {
-                let (r, pngs) = finish_run(p, &args.options).with_context(|| format!("run {}", p.display()))?;
+                let (r, pngs) =
+                    finish_run(p, &args.options).with_context(|| format!("run {}", p.display()))?;
                 println!("{}", one_line(&r));
                 for f in pngs {
                     println!("  wrote {}", f.display());
@@ -147,15 +162,18 @@ fn run() -> Result<()> {
                 steps_table(&summaries)
             );
             match &args.out {
-                Some(f) => std::fs::write(f, table).with_context(|| format!("writing {}", f.display()))?,
+                Some(f) => {
+                    std::fs::write(f, table).with_context(|| format!("writing {}", f.display()))?
+                }
                 None => print!("{table}"),
             }
         }
         "bound" => {
             for p in &args.paths {
-                let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-                let w: WorldMap2d =
-                    serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()))?;
+                let text = std::fs::read_to_string(p)
+                    .with_context(|| format!("reading {}", p.display()))?;
+                let w: WorldMap2d = serde_json::from_str(&text)
+                    .with_context(|| format!("parsing {}", p.display()))?;
                 let opts = PlannerOptions {
                     inflation_radius: w.robot_radius,
                     goal_tolerance: w.goal_tolerance,
@@ -173,7 +191,11 @@ fn run() -> Result<()> {
                     opts.goal_tolerance,
                     opts.circle_segments
                 );
-                let pts: Vec<String> = sp.drawable_path().iter().map(|q| format!("({:.3}, {:.3})", q[0], q[1])).collect();
+                let pts: Vec<String> = sp
+                    .drawable_path()
+                    .iter()
+                    .map(|q| format!("({:.3}, {:.3})", q[0], q[1]))
+                    .collect();
                 println!("  waypoints: {}", pts.join(" "));
             }
         }

@@ -32,7 +32,9 @@ pub enum ReportError {
         #[source]
         source: serde_yaml_ng::Error,
     },
-    #[error("{path}: already holds {rows} episode rows; resume the run or choose another run directory")]
+    #[error(
+        "{path}: already holds {rows} episode rows; resume the run or choose another run directory"
+    )]
     RunExists { path: PathBuf, rows: usize },
     #[error("{path}: the checkpoint is episode {checkpoint} but the last complete row is episode {last_row:?}; rows between were lost (append the row before saving the checkpoint)")]
     MissingRows {

@@ -4,8 +4,8 @@ use super::error::ReportError;
 use super::metrics::{rolling_success, MeanSd};
 use super::paper::{algorithm_label, algorithm_order, paper_steps, world_order};
 use super::plot::{
-    plot_bars, plot_curves, plot_paths, Bar, BarGroup, BarSeries, CurvePlot, CurveSet,
-    LabeledPath, PlotSize,
+    plot_bars, plot_curves, plot_paths, Bar, BarGroup, BarSeries, CurvePlot, CurveSet, LabeledPath,
+    PlotSize,
 };
 use super::run_data::LoadedRun;
 use serde::{Deserialize, Serialize};
@@ -35,10 +35,16 @@ impl Default for FigureOptions {
     }
 }
 
+/// Runs of one algorithm in one world.
+pub type AlgorithmRuns<'a> = (String, Vec<&'a LoadedRun>);
+/// A world name and its runs by algorithm.
+pub type WorldRuns<'a> = (String, Vec<AlgorithmRuns<'a>>);
+
+type Sorted<'a> = BTreeMap<(usize, String), BTreeMap<(usize, String), Vec<&'a LoadedRun>>>;
+
 /// Runs grouped by world (paper order first), each group by algorithm.
-pub fn group_by_world<'a>(runs: &[&'a LoadedRun]) -> Vec<(String, Vec<(String, Vec<&'a LoadedRun>)>)> {
-    let mut worlds: BTreeMap<(usize, String), BTreeMap<(usize, String), Vec<&LoadedRun>>> =
-        BTreeMap::new();
+pub fn group_by_world<'a>(runs: &[&'a LoadedRun]) -> Vec<WorldRuns<'a>> {
+    let mut worlds: Sorted<'a> = BTreeMap::new();
     for r in runs {
         worlds
             .entry(world_order(&r.summary.meta.world))
@@ -62,7 +68,11 @@ fn file_name(kind: &str, world: &str) -> String {
 }
 
 fn seed_text(r: &LoadedRun) -> String {
-    r.summary.meta.seed.map(|s| format!(" seed {s}")).unwrap_or_default()
+    r.summary
+        .meta
+        .seed
+        .map(|s| format!(" seed {s}"))
+        .unwrap_or_default()
 }
 
 /// Draws, for every world among `runs`: `reward_WORLD.png` (return per
@@ -81,7 +91,11 @@ pub fn write_figures(
     let mut written = Vec::new();
     let groups = group_by_world(runs);
     for (world, algs) in &groups {
-        let wname = if world.is_empty() { "unnamed world".to_string() } else { world.clone() };
+        let wname = if world.is_empty() {
+            "unnamed world".to_string()
+        } else {
+            world.clone()
+        };
         let returns: Vec<CurveSet> = algs
             .iter()
             .map(|(a, rs)| CurveSet {
@@ -185,7 +199,14 @@ pub fn write_figures(
                 )
             });
             let p = out_dir.join(file_name("paths", world));
-            plot_paths(&p, &map, &paths, shortest, &format!("Greedy paths, {wname}"), opts.size)?;
+            plot_paths(
+                &p,
+                &map,
+                &paths,
+                shortest,
+                &format!("Greedy paths, {wname}"),
+                opts.size,
+            )?;
             written.push(p);
         }
     }
@@ -200,7 +221,7 @@ pub fn write_figures(
 /// Fig. 16: greedy steps per world, ours (mean +- sd over the seeds whose
 /// greedy path reached the goal) beside the paper's, lower bound dashed.
 fn steps_figure(
-    groups: &[(String, Vec<(String, Vec<&LoadedRun>)>)],
+    groups: &[WorldRuns<'_>],
     out_dir: &Path,
     opts: &FigureOptions,
 ) -> Result<Option<PathBuf>, ReportError> {
@@ -259,7 +280,11 @@ fn steps_figure(
             .map(|b| b.min_steps as f64);
         if bars.iter().any(Option::is_some) {
             bar_groups.push(BarGroup {
-                label: if world.is_empty() { "unnamed".into() } else { world.clone() },
+                label: if world.is_empty() {
+                    "unnamed".into()
+                } else {
+                    world.clone()
+                },
                 bars,
                 reference,
             });

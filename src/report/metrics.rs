@@ -88,7 +88,10 @@ pub fn rolling_mean(values: &[f64], window: usize) -> Vec<f64> {
 
 /// Trailing success rate, as [`rolling_mean`] of 0/1.
 pub fn rolling_success(successes: &[bool], window: usize) -> Vec<f64> {
-    let v: Vec<f64> = successes.iter().map(|&s| if s { 1.0 } else { 0.0 }).collect();
+    let v: Vec<f64> = successes
+        .iter()
+        .map(|&s| if s { 1.0 } else { 0.0 })
+        .collect();
     rolling_mean(&v, window)
 }
 
@@ -144,7 +147,11 @@ pub fn smoothness(points: &[[f64; 2]], min_segment: f64) -> Smoothness {
     }
     Smoothness {
         total_turning_rad: total,
-        turning_per_metre: if length_m > 0.0 { total / length_m } else { 0.0 },
+        turning_per_metre: if length_m > 0.0 {
+            total / length_m
+        } else {
+            0.0
+        },
         length_m,
     }
 }
@@ -176,9 +183,8 @@ impl MeanSd {
         }
         let n = v.len();
         let mean = v.iter().sum::<f64>() / n as f64;
-        let sd = (n >= 2).then(|| {
-            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
-        });
+        let sd = (n >= 2)
+            .then(|| (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt());
         Some(Self { mean, sd, n })
     }
 

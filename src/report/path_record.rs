@@ -46,7 +46,10 @@ impl PathRecord {
         match lines.next() {
             Some((_, h)) if h.trim() == PATH_COLUMNS.join(",") => {}
             Some((_, h)) => {
-                return Err((1, format!("header '{h}' is not '{}'", PATH_COLUMNS.join(","))))
+                return Err((
+                    1,
+                    format!("header '{h}' is not '{}'", PATH_COLUMNS.join(",")),
+                ))
             }
             None => return Err((1, "empty file".into())),
         }
@@ -61,7 +64,10 @@ impl PathRecord {
             }
             let num = |k: usize| {
                 f[k].trim().parse::<f64>().map_err(|_| {
-                    (i + 1, format!("column '{}': '{}' is not a number", PATH_COLUMNS[k], f[k]))
+                    (
+                        i + 1,
+                        format!("column '{}': '{}' is not a number", PATH_COLUMNS[k], f[k]),
+                    )
                 })
             };
             rec.poses.push(Pose2::new(num(1)?, num(2)?, num(3)?));
@@ -85,18 +91,19 @@ mod tests {
         };
         assert_eq!(p.steps(), 1);
         let text = p.to_csv();
-        assert!(text.starts_with("step,x,y,yaw,outcome\n0,0,0,0.1,goal\n"), "{text}");
+        assert!(
+            text.starts_with("step,x,y,yaw,outcome\n0,0,0,0.1,goal\n"),
+            "{text}"
+        );
         assert_eq!(PathRecord::from_csv(&text).unwrap(), p);
-        let none = PathRecord {
-            outcome: None,
-            ..p
-        };
+        let none = PathRecord { outcome: None, ..p };
         assert_eq!(PathRecord::from_csv(&none.to_csv()).unwrap(), none);
     }
 
     #[test]
     fn bad_rows_give_the_line() {
-        let (line, msg) = PathRecord::from_csv("step,x,y,yaw,outcome\n0,0,0,0,\n1,a,0,0,\n").unwrap_err();
+        let (line, msg) =
+            PathRecord::from_csv("step,x,y,yaw,outcome\n0,0,0,0,\n1,a,0,0,\n").unwrap_err();
         assert_eq!(line, 3);
         assert!(msg.contains("'x'"), "{msg}");
         assert_eq!(PathRecord::from_csv("x,y\n").unwrap_err().0, 1);

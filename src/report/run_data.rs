@@ -92,8 +92,13 @@ impl LoadedRun {
                 meta.seed = old.meta.seed;
             }
         }
-        let mut summary =
-            RunSummary::compute(meta, &episodes, opts.convergence, eval.as_ref(), bound.as_ref());
+        let mut summary = RunSummary::compute(
+            meta,
+            &episodes,
+            opts.convergence,
+            eval.as_ref(),
+            bound.as_ref(),
+        );
         summary.shortest_path_error = bound_err;
         Ok(Self {
             root: root.as_ref().to_path_buf(),
@@ -119,7 +124,12 @@ pub fn finish_run(
 ) -> Result<(LoadedRun, Vec<PathBuf>), ReportError> {
     let run = LoadedRun::load(root, opts)?;
     run.write_summary()?;
-    let pngs = write_figures(&[&run], &RunFiles::new(&run.root).plots_dir(), &opts.figures, false)?;
+    let pngs = write_figures(
+        &[&run],
+        &RunFiles::new(&run.root).plots_dir(),
+        &opts.figures,
+        false,
+    )?;
     Ok((run, pngs))
 }
 
@@ -133,10 +143,15 @@ mod tests {
 
     /// A small finished run written through the public API.
     fn make_run(root: &Path, algorithm: &str, seed: u64, detour: f64) {
-        let cfg = serde_json::json!({"algorithm": algorithm, "seed": seed, "task": {"world": "tiny"}});
+        let cfg =
+            serde_json::json!({"algorithm": algorithm, "seed": seed, "task": {"world": "tiny"}});
         let mut run = RunDir::create(root, &cfg).unwrap();
         for e in 1..=60u32 {
-            let outcome = if e > 25 || e % 4 == 0 { Outcome::Goal } else { Outcome::Collision };
+            let outcome = if e > 25 || e % 4 == 0 {
+                Outcome::Goal
+            } else {
+                Outcome::Collision
+            };
             run.append_episode(EpisodeRecord {
                 episode: e,
                 steps: 120,
@@ -188,8 +203,13 @@ mod tests {
             .iter()
             .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
             .collect();
-        assert_eq!(names, ["reward_tiny.png", "success_tiny.png", "paths_tiny.png"]);
-        assert!(pngs.iter().all(|p| p.starts_with(a.join("plots")) && p.exists()));
+        assert_eq!(
+            names,
+            ["reward_tiny.png", "success_tiny.png", "paths_tiny.png"]
+        );
+        assert!(pngs
+            .iter()
+            .all(|p| p.starts_with(a.join("plots")) && p.exists()));
         let s = RunFiles::new(a.clone()).summary().unwrap().unwrap();
         assert_eq!(s.meta, run.summary.meta);
         assert_eq!(s.greedy, run.summary.greedy);
@@ -205,7 +225,8 @@ mod tests {
         // the bound: around a disc of 0.4 m from 1.5 m either side, minus
         // the goal tolerance, over 0.03 m steps
         let b = s.shortest_path.as_ref().unwrap();
-        let exact = 2.0 * (1.5f64.powi(2) - 0.16).sqrt() + 0.4 * (std::f64::consts::PI - 2.0 * (0.4f64 / 1.5).acos());
+        let exact = 2.0 * (1.5f64.powi(2) - 0.16).sqrt()
+            + 0.4 * (std::f64::consts::PI - 2.0 * (0.4f64 / 1.5).acos());
         assert!(b.lower_m <= exact && exact <= b.upper_m.unwrap());
         assert_eq!(b.min_steps, ((b.lower_m - 0.1) / 0.03 - 1e-9).ceil() as u32);
         let g = s.greedy.as_ref().unwrap();
@@ -233,6 +254,9 @@ mod tests {
         let t = crate::report::table::markdown_tables(&summaries);
         assert!(t.contains("### tiny"), "{t}");
         let dqn = t.lines().find(|l| l.starts_with("| DQN |")).unwrap();
-        assert!(dqn.starts_with("| DQN | 2 | 2/2 | 23 ± 0 | 78 ± 0 % | 2/2 |"), "{dqn}");
+        assert!(
+            dqn.starts_with("| DQN | 2 | 2/2 | 23 ± 0 | 78 ± 0 % | 2/2 |"),
+            "{dqn}"
+        );
     }
 }

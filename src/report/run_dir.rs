@@ -438,7 +438,9 @@ pub(crate) struct TestDir(PathBuf);
 pub(crate) fn test_dir(name: &str) -> TestDir {
     let d = std::env::temp_dir().join(format!("pd_report_{}_{name}", std::process::id()));
     let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display())).unwrap();
+    fs::create_dir_all(&d)
+        .map_err(|e| format!("{}: {e}", d.display()))
+        .unwrap();
     TestDir(d)
 }
 
@@ -478,7 +480,7 @@ mod tests {
             episode_return: episode as f64 * 0.5 - 3.0,
             outcome,
             epsilon: 1.0 / episode as f64,
-            mean_loss: (episode > 1).then(|| 0.1 * episode as f64),
+            mean_loss: (episode > 1).then_some(0.1 * episode as f64),
             wall_time_s: 0.2,
             env_steps_per_s: 500.0,
             success_rate_rolling: -1.0, // overwritten by the run dir
@@ -513,7 +515,11 @@ mod tests {
         // episode numbers must increase
         assert!(matches!(
             run.append_episode(ep(3, Outcome::Goal)),
-            Err(ReportError::EpisodeOrder { previous: 3, episode: 3, .. })
+            Err(ReportError::EpisodeOrder {
+                previous: 3,
+                episode: 3,
+                ..
+            })
         ));
         let files = RunFiles::new(root.to_path_buf());
         let rows = files.episodes().unwrap();
@@ -580,7 +586,11 @@ mod tests {
         // a checkpoint newer than the rows: an episode would be lost
         assert!(matches!(
             RunDir::open_for_resume(&root, Some(5)),
-            Err(ReportError::MissingRows { checkpoint: 5, last_row: Some(3), .. })
+            Err(ReportError::MissingRows {
+                checkpoint: 5,
+                last_row: Some(3),
+                ..
+            })
         ));
         // the failed attempt must not have changed the file
         assert_eq!(read_episodes(&csv).unwrap().len(), 3);
@@ -599,10 +609,18 @@ mod tests {
             format!("{}\n", episode_header())
         );
         // a corrupt complete row after the checkpointed row is dropped unread
-        fs::write(&csv, format!("{}\n1,1,1,goal,1,,1,1,1\nbad row\n", episode_header())).unwrap();
+        fs::write(
+            &csv,
+            format!("{}\n1,1,1,goal,1,,1,1,1\nbad row\n", episode_header()),
+        )
+        .unwrap();
         assert_eq!(RunDir::open_for_resume(&root, Some(1)).unwrap().rows(), 1);
         // ... but one before the cut is an error naming the line
-        fs::write(&csv, format!("{}\n1,1,1,goal,1,,1,1,1\nbad row\n", episode_header())).unwrap();
+        fs::write(
+            &csv,
+            format!("{}\n1,1,1,goal,1,,1,1,1\nbad row\n", episode_header()),
+        )
+        .unwrap();
         match RunDir::open_for_resume(&root, Some(2)) {
             Err(ReportError::Csv { line: 3, .. }) => {}
             other => panic!("{other:?}"),

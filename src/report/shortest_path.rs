@@ -202,10 +202,12 @@ fn validate(
     for (index, o) in obstacles.iter().enumerate() {
         match o {
             Obstacle2d::Circle { center, radius } => {
-                if !finite(*center) || !(radius.is_finite() && *radius >= 0.0) {
+                if !(finite(*center) && radius.is_finite() && *radius >= 0.0) {
                     return Err(ReportError::BadObstacle {
                         index,
-                        message: format!("circle at {center:?} radius {radius} is not finite and >= 0"),
+                        message: format!(
+                            "circle at {center:?} radius {radius} is not finite and >= 0"
+                        ),
                     });
                 }
             }
@@ -240,7 +242,9 @@ fn is_convex(v: &[[f64; 2]]) -> bool {
     let pts: Vec<[f64; 2]> = {
         let mut p: Vec<[f64; 2]> = Vec::new();
         for &x in v {
-            if p.last().map_or(true, |l: &[f64; 2]| (l[0] - x[0]).hypot(l[1] - x[1]) > 1e-12) {
+            if p.last().map_or(true, |l: &[f64; 2]| {
+                (l[0] - x[0]).hypot(l[1] - x[1]) > 1e-12
+            }) {
                 p.push(x);
             }
         }
@@ -256,7 +260,10 @@ fn is_convex(v: &[[f64; 2]]) -> bool {
     if m < 3 {
         return true;
     }
-    let scale = v.iter().fold(0.0f64, |s, p| s.max(p[0].abs()).max(p[1].abs())).max(1.0);
+    let scale = v
+        .iter()
+        .fold(0.0f64, |s, p| s.max(p[0].abs()).max(p[1].abs()))
+        .max(1.0);
     let tol = 1e-12 * scale * scale;
     let mut sign = 0.0;
     let mut turning = 0.0;
@@ -296,7 +303,12 @@ impl ConvexPoly {
     fn new(v: Vec<[f64; 2]>) -> Self {
         let m = v.len();
         let mut n = Vec::with_capacity(m);
-        let mut bbox = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+        let mut bbox = [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
         for i in 0..m {
             let (a, b) = (v[i], v[(i + 1) % m]);
             let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
@@ -311,14 +323,21 @@ impl ConvexPoly {
     }
 
     fn strictly_contains(&self, p: [f64; 2]) -> bool {
-        self.v.iter().zip(&self.n).all(|(v, n)| n[0] * (p[0] - v[0]) + n[1] * (p[1] - v[1]) < -EPS)
+        self.v
+            .iter()
+            .zip(&self.n)
+            .all(|(v, n)| n[0] * (p[0] - v[0]) + n[1] * (p[1] - v[1]) < -EPS)
     }
 
     /// Does the segment reach deeper than `EPS` into the interior?
     /// (Cyrus-Beck clipping against the shrunken half-planes.)
     fn segment_enters(&self, p: [f64; 2], q: [f64; 2]) -> bool {
         let b = self.bbox;
-        if p[0].max(q[0]) <= b[0] || p[0].min(q[0]) >= b[1] || p[1].max(q[1]) <= b[2] || p[1].min(q[1]) >= b[3] {
+        if p[0].max(q[0]) <= b[0]
+            || p[0].min(q[0]) >= b[1]
+            || p[1].max(q[1]) <= b[2]
+            || p[1].min(q[1]) >= b[3]
+        {
             return false;
         }
         let d = [q[0] - p[0], q[1] - p[1]];
@@ -373,7 +392,11 @@ fn hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
 /// Regular n-gon offsets of circumradius `rho` (inner) or of inradius `rho`
 /// (outer: circumradius `rho / cos(pi/n)`).
 fn ngon(rho: f64, n: usize, outer: bool) -> Vec<[f64; 2]> {
-    let big = if outer { rho / (PI / n as f64).cos() } else { rho };
+    let big = if outer {
+        rho / (PI / n as f64).cos()
+    } else {
+        rho
+    };
     (0..n)
         .map(|k| {
             let a = 2.0 * PI * k as f64 / n as f64;
@@ -428,23 +451,33 @@ impl PartialOrd for Item {
     }
 }
 
+/// A graph node: its position and, for a polygon vertex, (polygon, vertex).
+type Node = ([f64; 2], Option<(usize, usize)>);
+
 /// Dijkstra over the tangent visibility graph: nodes are start, goal and
 /// the polygon vertices not buried in another polygon; an edge joins two
 /// nodes when the segment is tangent to the polygon at each vertex end (a
 /// shortest path only bends around a vertex it wraps) and enters no
 /// polygon. Exact for polygonal obstacles, overlapping ones included.
-fn visibility_search(polys: &[ConvexPoly], start: [f64; 2], goal: [f64; 2]) -> Option<(f64, Vec<[f64; 2]>)> {
+fn visibility_search(
+    polys: &[ConvexPoly],
+    start: [f64; 2],
+    goal: [f64; 2],
+) -> Option<(f64, Vec<[f64; 2]>)> {
     // (position, Some((polygon, vertex)) for polygon vertices)
-    let mut nodes: Vec<([f64; 2], Option<(usize, usize)>)> = vec![(start, None), (goal, None)];
+    let mut nodes: Vec<Node> = vec![(start, None), (goal, None)];
     for (pi, p) in polys.iter().enumerate() {
         for (vi, &v) in p.v.iter().enumerate() {
-            let buried = polys.iter().enumerate().any(|(qi, q)| qi != pi && q.strictly_contains(v));
+            let buried = polys
+                .iter()
+                .enumerate()
+                .any(|(qi, q)| qi != pi && q.strictly_contains(v));
             if !buried {
                 nodes.push((v, Some((pi, vi))));
             }
         }
     }
-    let tangent = |node: &([f64; 2], Option<(usize, usize)>), w: [f64; 2]| -> bool {
+    let tangent = |node: &Node, w: [f64; 2]| -> bool {
         let Some((pi, vi)) = node.1 else { return true };
         let p = &polys[pi];
         let m = p.v.len();
@@ -534,10 +567,18 @@ mod tests {
         for n in [16, 64, 256] {
             let sp = shortest_path(&obs, [-2.0, 0.0], [2.0, 0.0], &opts(0.1, n)).unwrap();
             let upper = sp.upper_m.unwrap();
-            assert!(sp.lower_m <= exact && exact <= upper, "n={n}: {} {exact} {upper}", sp.lower_m);
+            assert!(
+                sp.lower_m <= exact && exact <= upper,
+                "n={n}: {} {exact} {upper}",
+                sp.lower_m
+            );
             // gap of the order of (pi/n)^2 / 2 of the wrapped arc
             let arc = 0.5 * (PI - 2.0 * (0.5f64 / 2.0).acos());
-            assert!(upper - sp.lower_m < arc * (PI / n as f64).powi(2), "n={n}: gap {}", upper - sp.lower_m);
+            assert!(
+                upper - sp.lower_m < arc * (PI / n as f64).powi(2),
+                "n={n}: gap {}",
+                upper - sp.lower_m
+            );
             assert!((path_length(&sp.lower_path) - sp.lower_m).abs() < 1e-9);
             assert!((path_length(sp.upper_path.as_ref().unwrap()) - upper).abs() < 1e-9);
         }
@@ -547,7 +588,10 @@ mod tests {
         for w in sp.upper_path.unwrap().windows(2) {
             for k in 0..=50 {
                 let t = k as f64 / 50.0;
-                let p = [w[0][0] + t * (w[1][0] - w[0][0]), w[0][1] + t * (w[1][1] - w[0][1])];
+                let p = [
+                    w[0][0] + t * (w[1][0] - w[0][0]),
+                    w[0][1] + t * (w[1][1] - w[0][1]),
+                ];
                 assert!(p[0].hypot(p[1]) >= 0.5 - 1e-9, "{p:?}");
             }
         }
@@ -571,7 +615,11 @@ mod tests {
         let turn = 0.5f64.atan2(0.95) + (r / d).asin();
         let exact = 2.0 * ((d * d - r * r).sqrt() + r * turn) + 0.1;
         let upper = sp.upper_m.unwrap();
-        assert!(sp.lower_m <= exact && exact <= upper, "{} {exact} {upper}", sp.lower_m);
+        assert!(
+            sp.lower_m <= exact && exact <= upper,
+            "{} {exact} {upper}",
+            sp.lower_m
+        );
         assert!(upper - sp.lower_m < 1e-3);
         for p in sp.upper_path.as_ref().unwrap() {
             if p[0].abs() <= 0.05 + r {
@@ -587,7 +635,11 @@ mod tests {
         let sp = shortest_path(&narrow, [-1.0, 0.0], [1.0, 0.0], &opts(r, 64)).unwrap();
         let over_top_uninflated = 2.0 * 0.95f64.hypot(2.67) + 0.1;
         assert!(sp.lower_m >= over_top_uninflated, "{}", sp.lower_m);
-        assert!(sp.lower_path.iter().any(|p| p[1] > 2.67), "{:?}", sp.lower_path);
+        assert!(
+            sp.lower_path.iter().any(|p| p[1] > 2.67),
+            "{:?}",
+            sp.lower_path
+        );
     }
 
     #[test]
@@ -629,7 +681,11 @@ mod tests {
             radius: 0.2,
         }];
         match shortest_path(&obs, [0.75, 0.0], [3.0, 0.0], &opts(0.1, 64)) {
-            Err(ReportError::PointBlocked { which: "start", index: 0, .. }) => {}
+            Err(ReportError::PointBlocked {
+                which: "start",
+                index: 0,
+                ..
+            }) => {}
             other => panic!("{other:?}"),
         }
         // the goal boxed in by four walls

@@ -229,7 +229,10 @@ mod tests {
         assert_eq!(s.episodes, 60);
         // last 50 = episodes 11..=60: 30 successes
         assert_eq!(s.success_rate_last_50, Some(0.6));
-        assert_eq!(s.mean_return_last_50, Some((30.0 * 10.0 - 20.0 * 10.0) / 50.0));
+        assert_eq!(
+            s.mean_return_last_50,
+            Some((30.0 * 10.0 - 20.0 * 10.0) / 50.0)
+        );
         // 18 of 20 first reached by the window 29..=48 (episodes 31..48 win)
         assert_eq!(s.convergence_episode, Some(29));
         let g = s.greedy.unwrap();

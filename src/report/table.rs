@@ -3,7 +3,9 @@
 //! bound, plus a steps-per-world table (Fig. 16 as numbers).
 
 use super::metrics::MeanSd;
-use super::paper::{algorithm_label, algorithm_order, paper_metres, paper_steps, paper_world, world_order};
+use super::paper::{
+    algorithm_label, algorithm_order, paper_metres, paper_steps, paper_world, world_order,
+};
 use super::summary::RunSummary;
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -23,7 +25,9 @@ fn group(summaries: &[RunSummary]) -> Groups<'_> {
 }
 
 fn cell(values: &[f64], decimals: usize) -> String {
-    MeanSd::of(values).map(|m| m.format(decimals)).unwrap_or_else(|| "–".into())
+    MeanSd::of(values)
+        .map(|m| m.format(decimals))
+        .unwrap_or_else(|| "–".into())
 }
 
 fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
@@ -35,7 +39,11 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
     let mut out = String::new();
     let groups = group(summaries);
     for ((_, world), algs) in &groups {
-        let title = if world.is_empty() { "(unnamed world)" } else { world.as_str() };
+        let title = if world.is_empty() {
+            "(unnamed world)"
+        } else {
+            world.as_str()
+        };
         let _ = writeln!(out, "### {title}\n");
         let _ = writeln!(
             out,
@@ -44,8 +52,16 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
         let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for ((_, alg), runs) in algs {
             let n = runs.len();
-            let conv: Vec<f64> = runs.iter().filter_map(|r| r.convergence_episode).map(f64::from).collect();
-            let succ: Vec<f64> = runs.iter().filter_map(|r| r.success_rate_last_50).map(|x| 100.0 * x).collect();
+            let conv: Vec<f64> = runs
+                .iter()
+                .filter_map(|r| r.convergence_episode)
+                .map(f64::from)
+                .collect();
+            let succ: Vec<f64> = runs
+                .iter()
+                .filter_map(|r| r.success_rate_last_50)
+                .map(|x| 100.0 * x)
+                .collect();
             let reached: Vec<_> = runs
                 .iter()
                 .filter_map(|r| r.greedy.as_ref())
@@ -57,7 +73,11 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
             let turning: Vec<f64> = reached.iter().map(|g| g.turning_per_metre).collect();
             let wall: Vec<f64> = runs.iter().map(|r| r.wall_time_s).collect();
             let sps: Vec<f64> = runs.iter().filter_map(|r| r.env_steps_per_s).collect();
-            let succ_cell = if succ.is_empty() { "–".into() } else { format!("{} %", cell(&succ, 0)) };
+            let succ_cell = if succ.is_empty() {
+                "–".into()
+            } else {
+                format!("{} %", cell(&succ, 0))
+            };
             let _ = writeln!(
                 out,
                 "| {} | {n} | {}/{n} | {} | {} | {}/{evaluated} | {} | {} | {} | {} | {} | {} | {} |",
@@ -76,7 +96,10 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
             );
         }
         let all: Vec<&RunSummary> = algs.values().flatten().copied().collect();
-        let bounds: Vec<_> = all.iter().filter_map(|r| r.shortest_path.as_ref()).collect();
+        let bounds: Vec<_> = all
+            .iter()
+            .filter_map(|r| r.shortest_path.as_ref())
+            .collect();
         out.push('\n');
         if let Some(b) = bounds.first() {
             let same = bounds.iter().all(|x| x.lower_m == b.lower_m);
@@ -101,7 +124,11 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
                     g.reached_goal() && g.metres < b.lower_m - b.goal_tolerance - 1e-6
                 })
                 .map(|r| {
-                    let seed = r.meta.seed.map(|s| format!(" seed {s}")).unwrap_or_default();
+                    let seed = r
+                        .meta
+                        .seed
+                        .map(|s| format!(" seed {s}"))
+                        .unwrap_or_default();
                     format!("{}{seed}", r.meta.algorithm)
                 })
                 .collect();
@@ -148,7 +175,12 @@ pub fn steps_table(summaries: &[RunSummary]) -> String {
     algs.dedup();
     let mut out = String::from("| world |");
     for a in &algs {
-        let _ = write!(out, " {} (ours) | {} (paper) |", algorithm_label(a), algorithm_label(a));
+        let _ = write!(
+            out,
+            " {} (ours) | {} (paper) |",
+            algorithm_label(a),
+            algorithm_label(a)
+        );
     }
     out.push_str(" lower bound |\n|---|");
     for _ in &algs {
@@ -156,7 +188,11 @@ pub fn steps_table(summaries: &[RunSummary]) -> String {
     }
     out.push_str("---|\n");
     for ((_, world), by_alg) in &groups {
-        let _ = write!(out, "| {} |", if world.is_empty() { "(unnamed)" } else { world });
+        let _ = write!(
+            out,
+            "| {} |",
+            if world.is_empty() { "(unnamed)" } else { world }
+        );
         for a in &algs {
             let steps: Vec<f64> = by_alg
                 .iter()
@@ -166,7 +202,12 @@ pub fn steps_table(summaries: &[RunSummary]) -> String {
                 .filter(|g| g.reached_goal())
                 .map(|g| g.steps as f64)
                 .collect();
-            let _ = write!(out, " {} | {} |", cell(&steps, 0), opt(paper_steps(world, a)));
+            let _ = write!(
+                out,
+                " {} | {} |",
+                cell(&steps, 0),
+                opt(paper_steps(world, a))
+            );
         }
         let lb = by_alg
             .values()
@@ -184,7 +225,14 @@ mod tests {
     use crate::report::episode::Outcome;
     use crate::report::summary::{BoundSummary, GreedySummary, RunMeta};
 
-    fn run(world: &str, alg: &str, seed: u64, conv: Option<u32>, steps: usize, goal: bool) -> RunSummary {
+    fn run(
+        world: &str,
+        alg: &str,
+        seed: u64,
+        conv: Option<u32>,
+        steps: usize,
+        goal: bool,
+    ) -> RunSummary {
         RunSummary {
             meta: RunMeta {
                 world: world.into(),
@@ -195,7 +243,11 @@ mod tests {
             success_rate_last_50: Some(0.8 + 0.1 * seed as f64),
             convergence_episode: conv,
             greedy: Some(GreedySummary {
-                outcome: Some(if goal { Outcome::Goal } else { Outcome::Collision }),
+                outcome: Some(if goal {
+                    Outcome::Goal
+                } else {
+                    Outcome::Collision
+                }),
                 steps,
                 metres: steps as f64 * 0.03,
                 total_turning_rad: 1.0,
@@ -227,19 +279,35 @@ mod tests {
         // Pro-Dueling row first: 3 seeds, all converged, mean 110 sd 10;
         // success (80, 90, 100) % -> 90 ± 10; 2 of 3 greedy reached the goal
         // with 230 and 250 steps -> 240 ± 14 (sd = 14.14)
-        let pd = t.lines().find(|l| l.starts_with("| Pro-Dueling DQN")).unwrap();
-        assert!(pd.contains("| 3 | 3/3 | 110 ± 10 | 90 ± 10 % | 2/3 | 240 ± 14 | 235 |"), "{pd}");
+        let pd = t
+            .lines()
+            .find(|l| l.starts_with("| Pro-Dueling DQN"))
+            .unwrap();
+        assert!(
+            pd.contains("| 3 | 3/3 | 110 ± 10 | 90 ± 10 % | 2/3 | 240 ± 14 | 235 |"),
+            "{pd}"
+        );
         let dqn = t.lines().find(|l| l.starts_with("| DQN")).unwrap();
-        assert!(dqn.contains("| 1 | 0/1 | – | 90 % | 1/1 | 300 | 283 |"), "{dqn}");
+        assert!(
+            dqn.contains("| 1 | 0/1 | – | 90 % | 1/1 | 300 | 283 |"),
+            "{dqn}"
+        );
         assert!(t.find("| Pro-Dueling DQN").unwrap() < t.find("| DQN").unwrap());
-        assert!(t.contains("6.000 m") && t.contains("at least 194 control steps"), "{t}");
+        assert!(
+            t.contains("6.000 m") && t.contains("at least 194 control steps"),
+            "{t}"
+        );
         assert!(t.contains("after about episode 100"));
         assert!(!t.contains("**Check:**"));
         // 150 steps = 4.5 m < 6.0 - 0.18 m: flagged
         let mut bad = s.clone();
         bad.push(run("discrete", "dqn", 2, None, 150, true));
-        assert!(markdown_tables(&bad).contains("**Check:** greedy paths shorter than the lower bound (dqn seed 2)"));
+        assert!(markdown_tables(&bad)
+            .contains("**Check:** greedy paths shorter than the lower bound (dqn seed 2)"));
         let st = steps_table(&s);
-        assert!(st.contains("| discrete | 240 ± 14 | 235 | 300 | 283 | 194 |"), "{st}");
+        assert!(
+            st.contains("| discrete | 240 ± 14 | 235 | 300 | 283 | 194 |"),
+            "{st}"
+        );
     }
 }

@@ -59,7 +59,12 @@ impl Obstacle2d {
                 center[1] + radius,
             ],
             Self::Polygon { vertices } => {
-                let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+                let mut b = [
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                ];
                 for v in vertices {
                     b[0] = b[0].min(v[0]);
                     b[1] = b[1].max(v[0]);
@@ -149,7 +154,10 @@ mod tests {
             ..WorldMap2d::default()
         };
         let s = serde_json::to_string(&m).unwrap();
-        assert!(s.contains(r#""kind":"circle""#) && s.contains(r#""kind":"polygon""#), "{s}");
+        assert!(
+            s.contains(r#""kind":"circle""#) && s.contains(r#""kind":"polygon""#),
+            "{s}"
+        );
         let back: WorldMap2d = serde_json::from_str(&s).unwrap();
         assert_eq!(back, m);
         let partial: WorldMap2d = serde_json::from_str(r#"{"name":"x"}"#).unwrap();

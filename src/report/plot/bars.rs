@@ -46,12 +46,20 @@ pub fn plot_bars(
 ) -> Result<(), ReportError> {
     let err = plot_err(path);
     if groups.is_empty() || series.is_empty() {
-        return Err(ReportError::invalid(path.display().to_string(), "no bars to plot"));
+        return Err(ReportError::invalid(
+            path.display().to_string(),
+            "no bars to plot",
+        ));
     }
     if let Some(g) = groups.iter().find(|g| g.bars.len() != series.len()) {
         return Err(ReportError::invalid(
             path.display().to_string(),
-            format!("group '{}' has {} bars for {} series", g.label, g.bars.len(), series.len()),
+            format!(
+                "group '{}' has {} bars for {} series",
+                g.label,
+                g.bars.len(),
+                series.len()
+            ),
         ));
     }
     let top = groups
@@ -70,15 +78,34 @@ pub fn plot_bars(
         .iter()
         .map(|s| {
             let c = palette(s.color);
-            let sw = if s.light { Swatch::Band { color: c.mix(0.35) } } else { Swatch::Band { color: c.to_rgba() } };
+            let sw = if s.light {
+                Swatch::Band { color: c.mix(0.35) }
+            } else {
+                Swatch::Band { color: c.to_rgba() }
+            };
             (sw, s.label.clone())
         })
         .collect();
     if groups.iter().any(|g| g.reference.is_some()) {
-        legend.push((Swatch::Dashed { color: BLACK.to_rgba(), width: 2 }, reference_label.to_string()));
+        legend.push((
+            Swatch::Dashed {
+                color: BLACK.to_rgba(),
+                width: 2,
+            },
+            reference_label.to_string(),
+        ));
     }
-    if groups.iter().any(|g| g.bars.iter().flatten().any(|b| b.sd.is_some())) {
-        legend.push((Swatch::Line { color: BLACK.to_rgba(), width: 2 }, "error bar: ±1 sd over seeds".into()));
+    if groups
+        .iter()
+        .any(|g| g.bars.iter().flatten().any(|b| b.sd.is_some()))
+    {
+        legend.push((
+            Swatch::Line {
+                color: BLACK.to_rgba(),
+                width: 2,
+            },
+            "error bar: ±1 sd over seeds".into(),
+        ));
     }
 
     ensure_parent(path)?;
@@ -119,8 +146,15 @@ pub fn plot_bars(
         for (si, (s, bar)) in series.iter().zip(&g.bars).enumerate() {
             let Some(bar) = bar else { continue };
             let c = palette(s.color);
-            let (a, z) = (left + si as f64 * width + 0.01, left + (si + 1) as f64 * width - 0.01);
-            let fill = if s.light { c.mix(0.35).filled() } else { c.filled() };
+            let (a, z) = (
+                left + si as f64 * width + 0.01,
+                left + (si + 1) as f64 * width - 0.01,
+            );
+            let fill = if s.light {
+                c.mix(0.35).filled()
+            } else {
+                c.filled()
+            };
             chart
                 .draw_series([
                     Rectangle::new([(a, 0.0), (z, bar.value)], fill),
@@ -135,14 +169,24 @@ pub fn plot_bars(
                 chart
                     .draw_series([
                         PathElement::new(vec![(mid, lo), (mid, hi)], BLACK.stroke_width(2)),
-                        PathElement::new(vec![(mid - cap, lo), (mid + cap, lo)], BLACK.stroke_width(2)),
-                        PathElement::new(vec![(mid - cap, hi), (mid + cap, hi)], BLACK.stroke_width(2)),
+                        PathElement::new(
+                            vec![(mid - cap, lo), (mid + cap, lo)],
+                            BLACK.stroke_width(2),
+                        ),
+                        PathElement::new(
+                            vec![(mid - cap, hi), (mid + cap, hi)],
+                            BLACK.stroke_width(2),
+                        ),
                     ])
                     .map_err(&err)?;
                 label_y = hi;
             }
             chart
-                .draw_series([Text::new(format!("{:.0}", bar.value), (mid, label_y + y1 * 0.01), value_font.clone())])
+                .draw_series([Text::new(
+                    format!("{:.0}", bar.value),
+                    (mid, label_y + y1 * 0.01),
+                    value_font.clone(),
+                )])
                 .map_err(&err)?;
         }
         if let Some(r) = g.reference {
@@ -161,8 +205,12 @@ pub fn plot_bars(
         .pos(Pos::new(HPos::Center, VPos::Top));
     for (gi, g) in groups.iter().enumerate() {
         let (px, py) = chart.backend_coord(&(gi as f64, 0.0));
-        full.draw(&Text::new(g.label.clone(), (px, py + 12), name_font.clone()))
-            .map_err(&err)?;
+        full.draw(&Text::new(
+            g.label.clone(),
+            (px, py + 12),
+            name_font.clone(),
+        ))
+        .map_err(&err)?;
     }
     draw_legend(&legend_area, &legend, path)?;
     root.present().map_err(&err)?;

@@ -111,21 +111,40 @@ pub fn plot_curves(
     for (s, a) in sets.iter().zip(&smooth) {
         let c = palette(s.color);
         let n = s.runs.iter().filter(|r| !r.is_empty()).count();
-        let seeds = if n == 1 { "1 run".to_string() } else { format!("mean of {n} seeds") };
+        let seeds = if n == 1 {
+            "1 run".to_string()
+        } else {
+            format!("mean of {n} seeds")
+        };
         if ma > 1 {
             legend.push((
-                Swatch::Line { color: c.to_rgba(), width: 3 },
+                Swatch::Line {
+                    color: c.to_rgba(),
+                    width: 3,
+                },
                 format!("{}: moving average of {ma}", s.label),
             ));
             legend.push((
-                Swatch::Line { color: c.mix(0.45), width: 1 },
+                Swatch::Line {
+                    color: c.mix(0.45),
+                    width: 1,
+                },
                 format!("{}: per episode, {seeds}", s.label),
             ));
         } else {
-            legend.push((Swatch::Line { color: c.to_rgba(), width: 3 }, format!("{}, {seeds}", s.label)));
+            legend.push((
+                Swatch::Line {
+                    color: c.to_rgba(),
+                    width: 3,
+                },
+                format!("{}, {seeds}", s.label),
+            ));
         }
         if a.iter().any(|m| m.sd.is_some()) {
-            legend.push((Swatch::Band { color: c.mix(0.2) }, format!("{}: ±1 sd over seeds", s.label)));
+            legend.push((
+                Swatch::Band { color: c.mix(0.2) },
+                format!("{}: ±1 sd over seeds", s.label),
+            ));
         }
     }
 

@@ -51,16 +51,40 @@ pub fn plot_paths(
     let mut legend = Vec::new();
     for p in paths {
         legend.push((
-            Swatch::Line { color: palette(p.color).to_rgba(), width: 3 },
+            Swatch::Line {
+                color: palette(p.color).to_rgba(),
+                width: 3,
+            },
             p.label.clone(),
         ));
     }
     if let Some((_, label)) = &shortest {
-        legend.push((Swatch::Dashed { color: BLACK.to_rgba(), width: 2 }, label.clone()));
+        legend.push((
+            Swatch::Dashed {
+                color: BLACK.to_rgba(),
+                width: 2,
+            },
+            label.clone(),
+        ));
     }
-    legend.push((Swatch::Dot { color: RGBColor(30, 160, 60).to_rgba() }, "start".into()));
-    legend.push((Swatch::Square { color: RGBColor(190, 190, 190).to_rgba() }, "goal".into()));
-    legend.push((Swatch::Band { color: OBSTACLE.to_rgba() }, "obstacles".into()));
+    legend.push((
+        Swatch::Dot {
+            color: RGBColor(30, 160, 60).to_rgba(),
+        },
+        "start".into(),
+    ));
+    legend.push((
+        Swatch::Square {
+            color: RGBColor(190, 190, 190).to_rgba(),
+        },
+        "goal".into(),
+    ));
+    legend.push((
+        Swatch::Band {
+            color: OBSTACLE.to_rgba(),
+        },
+        "obstacles".into(),
+    ));
 
     ensure_parent(path)?;
     let root = BitMapBackend::new(path, (size.width, size.height)).into_drawing_area();
@@ -107,7 +131,10 @@ pub fn plot_paths(
     for o in &map.obstacles {
         let pts = outline(o);
         chart
-            .draw_series(std::iter::once(Polygon::new(pts.clone(), OBSTACLE.filled())))
+            .draw_series(std::iter::once(Polygon::new(
+                pts.clone(),
+                OBSTACLE.filled(),
+            )))
             .map_err(&err)?;
         let mut closed = pts;
         if let Some(f) = closed.first().copied() {
@@ -139,19 +166,33 @@ pub fn plot_paths(
     let (gx, gy, hb) = (map.goal[0], map.goal[1], GOAL_BOX_M / 2.0);
     chart
         .draw_series([
-            Rectangle::new([(gx - hb, gy - hb), (gx + hb, gy + hb)], RGBColor(190, 190, 190).filled()),
-            Rectangle::new([(gx - hb, gy - hb), (gx + hb, gy + hb)], BLACK.stroke_width(2)),
+            Rectangle::new(
+                [(gx - hb, gy - hb), (gx + hb, gy + hb)],
+                RGBColor(190, 190, 190).filled(),
+            ),
+            Rectangle::new(
+                [(gx - hb, gy - hb), (gx + hb, gy + hb)],
+                BLACK.stroke_width(2),
+            ),
         ])
         .map_err(&err)?;
     if map.goal_tolerance > 0.0 {
         let ring: Vec<(f64, f64)> = (0..=72)
             .map(|k| {
                 let a = k as f64 / 72.0 * std::f64::consts::TAU;
-                (gx + map.goal_tolerance * a.cos(), gy + map.goal_tolerance * a.sin())
+                (
+                    gx + map.goal_tolerance * a.cos(),
+                    gy + map.goal_tolerance * a.sin(),
+                )
             })
             .collect();
         chart
-            .draw_series(DashedLineSeries::new(ring, 4, 4, BLACK.mix(0.6).stroke_width(1)))
+            .draw_series(DashedLineSeries::new(
+                ring,
+                4,
+                4,
+                BLACK.mix(0.6).stroke_width(1),
+            ))
             .map_err(&err)?;
     }
     // Start: a dot with a short stroke along the start heading.
@@ -159,7 +200,10 @@ pub fn plot_paths(
     let arrow = 0.25;
     chart
         .draw_series([PathElement::new(
-            vec![(s.x, s.y), (s.x + arrow * s.yaw.cos(), s.y + arrow * s.yaw.sin())],
+            vec![
+                (s.x, s.y),
+                (s.x + arrow * s.yaw.cos(), s.y + arrow * s.yaw.sin()),
+            ],
             RGBColor(30, 160, 60).stroke_width(3),
         )])
         .map_err(&err)?;

@@ -44,7 +44,10 @@ mod tests {
 
     fn assert_not_blank(px: &[[u8; 3]], must_contain: &[[u8; 3]]) {
         let non_white = px.iter().filter(|p| **p != [255, 255, 255]).count();
-        assert!(non_white > px.len() / 100, "only {non_white} non-white pixels");
+        assert!(
+            non_white > px.len() / 100,
+            "only {non_white} non-white pixels"
+        );
         for c in must_contain {
             assert!(px.iter().any(|p| p == c), "colour {c:?} missing");
         }
@@ -69,7 +72,9 @@ mod tests {
             (0..120)
                 .map(|i| {
                     let t = i as f64;
-                    -50.0 + 100.0 * (1.0 - (-t / speed).exp()) + 8.0 * ((t * 0.7 + seed as f64).sin())
+                    -50.0
+                        + 100.0 * (1.0 - (-t / speed).exp())
+                        + 8.0 * ((t * 0.7 + seed as f64).sin())
                 })
                 .collect()
         };
@@ -109,12 +114,10 @@ mod tests {
         let dir = test_dir("plot_map");
         let map = WorldMap2d {
             name: "t".into(),
-            obstacles: vec![
-                Obstacle2d::Circle {
-                    center: [0.0, 0.0],
-                    radius: 1.0,
-                },
-            ],
+            obstacles: vec![Obstacle2d::Circle {
+                center: [0.0, 0.0],
+                radius: 1.0,
+            }],
             start: Pose2::new(-2.5, 0.0, 0.0),
             goal: [2.5, 0.0],
             goal_tolerance: 0.2,
@@ -158,17 +161,36 @@ mod tests {
             .max()
             .unwrap_or(0);
         assert!(row_max > 100, "disc only {row_max} px wide");
-        assert!((row_max as i64 - col_max as i64).abs() <= 3, "disc is {row_max} x {col_max} px");
+        assert!(
+            (row_max as i64 - col_max as i64).abs() <= 3,
+            "disc is {row_max} x {col_max} px"
+        );
     }
 
     #[test]
     fn bar_plot_smoke() {
         let dir = test_dir("plot_bars");
         let series = [
-            BarSeries { label: "Pro-Dueling DQN (ours)".into(), color: 0, light: false },
-            BarSeries { label: "DQN (ours)".into(), color: 1, light: false },
-            BarSeries { label: "Pro-Dueling DQN (paper)".into(), color: 0, light: true },
-            BarSeries { label: "DQN (paper)".into(), color: 1, light: true },
+            BarSeries {
+                label: "Pro-Dueling DQN (ours)".into(),
+                color: 0,
+                light: false,
+            },
+            BarSeries {
+                label: "DQN (ours)".into(),
+                color: 1,
+                light: false,
+            },
+            BarSeries {
+                label: "Pro-Dueling DQN (paper)".into(),
+                color: 0,
+                light: true,
+            },
+            BarSeries {
+                label: "DQN (paper)".into(),
+                color: 1,
+                light: true,
+            },
         ];
         let groups: Vec<BarGroup> = ["discrete", "u_shape", "mixed1"]
             .iter()
@@ -176,21 +198,49 @@ mod tests {
             .map(|(i, w)| BarGroup {
                 label: w.to_string(),
                 bars: vec![
-                    Some(Bar { value: 220.0 + i as f64, sd: Some(12.0) }),
-                    Some(Bar { value: 260.0, sd: Some(20.0) }),
-                    Some(Bar { value: 235.0, sd: None }),
-                    if i == 2 { None } else { Some(Bar { value: 283.0, sd: None }) },
+                    Some(Bar {
+                        value: 220.0 + i as f64,
+                        sd: Some(12.0),
+                    }),
+                    Some(Bar {
+                        value: 260.0,
+                        sd: Some(20.0),
+                    }),
+                    Some(Bar {
+                        value: 235.0,
+                        sd: None,
+                    }),
+                    if i == 2 {
+                        None
+                    } else {
+                        Some(Bar {
+                            value: 283.0,
+                            sd: None,
+                        })
+                    },
                 ],
                 reference: Some(200.0),
             })
             .collect();
         let out = dir.join("steps.png");
-        plot_bars(&out, &series, &groups, "Steps (test)", "steps", "lower bound", PlotSize::default())
-            .unwrap();
+        plot_bars(
+            &out,
+            &series,
+            &groups,
+            "Steps (test)",
+            "steps",
+            "lower bound",
+            PlotSize::default(),
+        )
+        .unwrap();
         let (w, h, px) = read_png(&out);
         assert_eq!((w, h), (1400, 800));
         assert_not_blank(&px, &[rgb(palette(0)), rgb(palette(1))]);
-        let bad = [BarGroup { label: "x".into(), bars: vec![None], reference: None }];
+        let bad = [BarGroup {
+            label: "x".into(),
+            bars: vec![None],
+            reference: None,
+        }];
         assert!(plot_bars(&out, &series, &bad, "t", "s", "r", PlotSize::default()).is_err());
     }
 }

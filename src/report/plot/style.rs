@@ -88,7 +88,10 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
         let y = 70 + k as i32 * row;
         match *swatch {
             Swatch::Line { color, width } => area
-                .draw(&PathElement::new(vec![(x0, y), (x1, y)], color.stroke_width(width)))
+                .draw(&PathElement::new(
+                    vec![(x0, y), (x1, y)],
+                    color.stroke_width(width),
+                ))
                 .map_err(&err)?,
             Swatch::Dashed { color, width } => {
                 for s in (x0..x1).step_by(12) {
@@ -106,10 +109,16 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                 .draw(&Circle::new(((x0 + x1) / 2, y), 8, color.filled()))
                 .map_err(&err)?,
             Swatch::Square { color } => {
-                area.draw(&Rectangle::new([(x0 + 11, y - 10), (x1 - 11, y + 10)], color.filled()))
-                    .map_err(&err)?;
-                area.draw(&Rectangle::new([(x0 + 11, y - 10), (x1 - 11, y + 10)], BLACK.stroke_width(1)))
-                    .map_err(&err)?
+                area.draw(&Rectangle::new(
+                    [(x0 + 11, y - 10), (x1 - 11, y + 10)],
+                    color.filled(),
+                ))
+                .map_err(&err)?;
+                area.draw(&Rectangle::new(
+                    [(x0 + 11, y - 10), (x1 - 11, y + 10)],
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(&err)?
             }
         }
         area.draw(&Text::new(label.clone(), (x1 + 10, y), font.clone()))
@@ -137,7 +146,11 @@ pub(crate) fn legend_width<DB: DrawingBackend>(
     let font = TextStyle::from((FONT, LEGEND_PX).into_font());
     let mut w = 0;
     for (_, label) in entries {
-        w = w.max(area.estimate_text_size(label, &font).map_err(plot_err(path))?.0);
+        w = w.max(
+            area.estimate_text_size(label, &font)
+                .map_err(plot_err(path))?
+                .0,
+        );
     }
     Ok(w + 52 + 10 + 40)
 }
