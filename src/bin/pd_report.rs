@@ -140,7 +140,7 @@ fn run() -> Result<()> {
             let out = args.out.clone().context("compare needs --out DIR")?;
             let runs = load_all(&args)?;
             let refs: Vec<&LoadedRun> = runs.iter().collect();
-            for f in write_figures(&refs, &out, &args.options.figures, true)? {
+            for f in write_figures(&refs, &out, &args.options, true)? {
                 println!("wrote {}", f.display());
             }
             let summaries: Vec<_> = runs.iter().map(|r| r.summary.clone()).collect();

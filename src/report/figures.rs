@@ -7,12 +7,13 @@ use super::plot::{
     plot_bars, plot_curves, plot_paths, Bar, BarGroup, BarSeries, CurvePlot, CurveSet, LabeledPath,
     PlotSize,
 };
-use super::run_data::LoadedRun;
+use super::run_data::{LoadedRun, ReportOptions};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Options of the figures.
+/// Options of the figures. The success figure's window and threshold line
+/// are the convergence window and fraction of [`ReportOptions`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FigureOptions {
@@ -20,9 +21,6 @@ pub struct FigureOptions {
     pub size: PlotSize,
     /// Moving-average window of the reward figure (default: 10 episodes).
     pub moving_average: usize,
-    /// Window of the rolling success rate figure (default: 20 episodes,
-    /// the convergence window).
-    pub success_window: usize,
 }
 
 impl Default for FigureOptions {
@@ -30,7 +28,6 @@ impl Default for FigureOptions {
         Self {
             size: PlotSize::default(),
             moving_average: 10,
-            success_window: 20,
         }
     }
 }
@@ -84,9 +81,11 @@ fn seed_text(r: &LoadedRun) -> String {
 pub fn write_figures(
     runs: &[&LoadedRun],
     out_dir: &Path,
-    opts: &FigureOptions,
+    report: &ReportOptions,
     steps_plot: bool,
 ) -> Result<Vec<PathBuf>, ReportError> {
+    let opts = &report.figures;
+    let conv = report.convergence;
     std::fs::create_dir_all(out_dir).map_err(|e| ReportError::io(out_dir, e))?;
     let mut written = Vec::new();
     let groups = group_by_world(runs);
@@ -138,7 +137,7 @@ pub fn write_figures(
                         .map(|r| {
                             let s: Vec<bool> =
                                 r.episodes.iter().map(|e| e.outcome.is_success()).collect();
-                            rolling_success(&s, opts.success_window)
+                            rolling_success(&s, conv.window)
                         })
                         .collect(),
                     color: algorithm_order(a).0,
@@ -152,11 +151,15 @@ pub fn write_figures(
                 &CurvePlot {
                     title: format!(
                         "Success rate over the last {} episodes, {wname}",
-                        opts.success_window
+                        conv.window
                     ),
                     y_label: "success rate".into(),
                     moving_average: 1,
                     y_range: Some((0.0, 1.02)),
+                    reference: Some((
+                        conv.fraction,
+                        format!("{:.0} %: convergence threshold", conv.fraction * 100.0),
+                    )),
                     first_episode: first,
                     ..CurvePlot::default()
                 },

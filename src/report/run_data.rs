@@ -127,7 +127,7 @@ pub fn finish_run(
     let pngs = write_figures(
         &[&run],
         &RunFiles::new(&run.root).plots_dir(),
-        &opts.figures,
+        opts,
         false,
     )?;
     Ok((run, pngs))
@@ -247,7 +247,7 @@ mod tests {
             .collect();
         let refs: Vec<&LoadedRun> = runs.iter().collect();
         let out = dir.join("cmp");
-        let pngs = write_figures(&refs, &out, &opts.figures, true).unwrap();
+        let pngs = write_figures(&refs, &out, &opts, true).unwrap();
         assert_eq!(pngs.len(), 4);
         assert!(out.join("steps.png").exists() && out.join("paths_tiny.png").exists());
         let summaries: Vec<RunSummary> = runs.iter().map(|r| r.summary.clone()).collect();

@@ -323,6 +323,10 @@ impl ConvexPoly {
     }
 
     fn strictly_contains(&self, p: [f64; 2]) -> bool {
+        let b = self.bbox;
+        if p[0] <= b[0] || p[0] >= b[1] || p[1] <= b[2] || p[1] >= b[3] {
+            return false;
+        }
         self.v
             .iter()
             .zip(&self.n)

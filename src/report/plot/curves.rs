@@ -35,6 +35,9 @@ pub struct CurvePlot {
     pub y_range: Option<(f64, f64)>,
     /// Number of the first episode, for the x axis (default: 1).
     pub first_episode: u32,
+    /// A dashed horizontal line at this value, with its legend text
+    /// (default: none).
+    pub reference: Option<(f64, String)>,
 }
 
 impl Default for CurvePlot {
@@ -46,6 +49,7 @@ impl Default for CurvePlot {
             moving_average: 10,
             y_range: None,
             first_episode: 1,
+            reference: None,
         }
     }
 }
@@ -148,6 +152,16 @@ pub fn plot_curves(
         }
     }
 
+    if let Some((_, label)) = &spec.reference {
+        legend.push((
+            Swatch::Dashed {
+                color: BLACK.mix(0.7),
+                width: 2,
+            },
+            label.clone(),
+        ));
+    }
+
     ensure_parent(path)?;
     let root = BitMapBackend::new(path, (size.width, size.height)).into_drawing_area();
     root.fill(&WHITE).map_err(&err)?;
@@ -206,6 +220,16 @@ pub fn plot_curves(
             .draw_series(LineSeries::new(
                 a.iter().enumerate().map(|(i, m)| (xs(i), m.mean)),
                 c.stroke_width(3),
+            ))
+            .map_err(&err)?;
+    }
+    if let Some((v, _)) = &spec.reference {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x0, *v), (x1, *v)],
+                10,
+                6,
+                BLACK.mix(0.7).stroke_width(2),
             ))
             .map_err(&err)?;
     }
