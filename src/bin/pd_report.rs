@@ -7,15 +7,23 @@
 //!                                           reward, success, paths; steps.png)
 //!                                           and DIR/table.md
 //! pd_report table [--out FILE] RUN_DIR...   Markdown tables (stdout or FILE)
-//! pd_report bound WORLD_2D_JSON             shortest-path lower bound
+//! pd_report bound WORLD_2D_JSON|TASK...      shortest-path lower bound, of a
+//!                                           world_2d.json or of a task of
+//!                                           config/tasks.yaml
+//! pd_report world --out DIR TASK...         write DIR/TASK.world_2d.json and
+//!                                           DIR/TASK.png (map, bound path)
 //! common option: --options FILE.yaml        report::ReportOptions
+//! task options: --package DIR (default .), --robot-radius M (default: the
+//!   footprint radius of urdf/pro_dueling_burger.urdf), --goal-tolerance M
+//!   (default: reward.goal_distance of config/agent.yaml)
 //! ```
 
 use anyhow::{bail, Context, Result};
 use pro_dueling::report::{
-    finish_run, markdown_tables, shortest_path, steps_table, write_figures, LoadedRun,
+    self, finish_run, markdown_tables, shortest_path, steps_table, write_figures, LoadedRun,
     PlannerOptions, ReportOptions, WorldMap2d,
 };
+use pro_dueling::{model, rl};
 use std::path::PathBuf;
 
 const USAGE: &str =
@@ -24,13 +32,18 @@ const USAGE: &str =
   plot RUN_DIR...                summary.json and RUN/plots/*.png for each run
   compare --out DIR RUN_DIR...   comparison figures and DIR/table.md across runs
   table [--out FILE] RUN_DIR...  Markdown tables across runs
-  bound WORLD_2D_JSON            shortest collision-free path (lower bound)";
+  bound WORLD_2D_JSON|TASK...    shortest collision-free path (lower bound)
+  world --out DIR TASK...        write DIR/TASK.world_2d.json and DIR/TASK.png
+  task options: --package DIR  --robot-radius M  --goal-tolerance M";
 
 struct Args {
     command: String,
     options: ReportOptions,
     out: Option<PathBuf>,
     paths: Vec<PathBuf>,
+    package: PathBuf,
+    robot_radius: Option<f64>,
+    goal_tolerance: Option<f64>,
 }
 
 fn parse() -> Result<Args> {
@@ -46,6 +59,14 @@ fn parse() -> Result<Args> {
     let mut options = ReportOptions::default();
     let mut out = None;
     let mut paths = Vec::new();
+    let mut package = PathBuf::from(".");
+    let mut robot_radius = None;
+    let mut goal_tolerance = None;
+    let number = |flag: &str, v: Option<String>| -> Result<f64> {
+        let v = v.with_context(|| format!("{flag} needs a number"))?;
+        v.parse::<f64>()
+            .with_context(|| format!("{flag}: '{v}' is not a number"))
+    };
     while let Some(a) = it.next() {
         match a.as_str() {
             "--options" => {
@@ -54,6 +75,9 @@ fn parse() -> Result<Args> {
                 options = serde_yaml_ng::from_str(&text).with_context(|| format!("parsing {f}"))?;
             }
             "--out" => out = Some(PathBuf::from(it.next().context("--out needs a path")?)),
+            "--package" => package = PathBuf::from(it.next().context("--package needs a folder")?),
+            "--robot-radius" => robot_radius = Some(number("--robot-radius", it.next())?),
+            "--goal-tolerance" => goal_tolerance = Some(number("--goal-tolerance", it.next())?),
             s if s.starts_with("--") => bail!("unknown option {s}\n{USAGE}"),
             _ => paths.push(PathBuf::from(a)),
         }
@@ -66,7 +90,58 @@ fn parse() -> Result<Args> {
         options,
         out,
         paths,
+        package,
+        robot_radius,
+        goal_tolerance,
     })
+}
+
+/// The map of a task of `PACKAGE/config/tasks.yaml`, with the robot's
+/// footprint radius and the reward's goal distance unless overridden.
+fn task_map(args: &Args, name: &str) -> Result<WorldMap2d> {
+    let pkg = &args.package;
+    let tasks_file = pkg.join("config/tasks.yaml");
+    let tasks = model::load_tasks(&tasks_file)?;
+    let task = model::find_task(&tasks, name).with_context(|| {
+        let names: Vec<&str> = tasks.iter().map(|t| t.name.as_str()).collect();
+        format!(
+            "no task '{name}' in {} (tasks: {})",
+            tasks_file.display(),
+            names.join(", ")
+        )
+    })?;
+    let world = model::load_world(
+        &task.world_path(pkg),
+        &model::ModelSearchPath::from_env(pkg),
+    )?;
+    let robot_radius = match args.robot_radius {
+        Some(r) => r,
+        None => model::load_robot(&pkg.join("urdf/pro_dueling_burger.urdf"))?.footprint_radius(),
+    };
+    let goal_tolerance = match args.goal_tolerance {
+        Some(g) => g,
+        None => {
+            rl::RlConfig::load(&pkg.join("config/agent.yaml"))?
+                .reward
+                .goal_distance
+        }
+    };
+    Ok(WorldMap2d::from_task(
+        &world,
+        task,
+        robot_radius,
+        goal_tolerance,
+    ))
+}
+
+/// A `world_2d.json` file, or else a task name.
+fn map_arg(args: &Args, p: &std::path::Path) -> Result<WorldMap2d> {
+    if p.is_file() {
+        let text =
+            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+        return serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()));
+    }
+    task_map(args, &p.to_string_lossy())
 }
 
 fn load_all(args: &Args) -> Result<Vec<LoadedRun>> {
@@ -170,10 +245,7 @@ fn run() -> Result<()> {
         }
         "bound" => {
             for p in &args.paths {
-                let text = std::fs::read_to_string(p)
-                    .with_context(|| format!("reading {}", p.display()))?;
-                let w: WorldMap2d = serde_json::from_str(&text)
-                    .with_context(|| format!("parsing {}", p.display()))?;
+                let w = map_arg(&args, p)?;
                 let opts = PlannerOptions {
                     inflation_radius: w.robot_radius,
                     goal_tolerance: w.goal_tolerance,
@@ -182,13 +254,14 @@ fn run() -> Result<()> {
                 let sp = shortest_path(&w.obstacles, [w.start.x, w.start.y], w.goal, &opts)
                     .with_context(|| format!("planning in {}", p.display()))?;
                 println!(
-                    "{}: lower bound {:.4} m, collision-free path {} m, at least {} steps (robot radius {} m, goal tolerance {} m, {}-gons)",
+                    "{}: lower bound {:.4} m, collision-free path {} m, at least {} steps (robot radius {:.4} m, goal tolerance {} m, {} obstacles, {}-gons)",
                     p.display(),
                     sp.lower_m,
                     sp.upper_m.map(|u| format!("{u:.4}")).unwrap_or_else(|| "none".into()),
                     sp.min_steps,
                     opts.inflation_radius,
                     opts.goal_tolerance,
+                    w.obstacles.len(),
                     opts.circle_segments
                 );
                 let pts: Vec<String> = sp
@@ -197,6 +270,41 @@ fn run() -> Result<()> {
                     .map(|q| format!("({:.3}, {:.3})", q[0], q[1]))
                     .collect();
                 println!("  waypoints: {}", pts.join(" "));
+            }
+        }
+        "world" => {
+            let out = args.out.clone().context("world needs --out DIR")?;
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            for p in &args.paths {
+                let name = p.to_string_lossy();
+                let w = task_map(&args, &name)?;
+                let f = out.join(format!("{name}.world_2d.json"));
+                let text = serde_json::to_string_pretty(&w)?;
+                std::fs::write(&f, text).with_context(|| format!("writing {}", f.display()))?;
+                println!("wrote {} ({} obstacles)", f.display(), w.obstacles.len());
+                // The map with its lower-bound path, like the paper's
+                // world figures (Figs. 5, 8, 11, 12).
+                let opts = PlannerOptions {
+                    inflation_radius: w.robot_radius,
+                    goal_tolerance: w.goal_tolerance,
+                    ..args.options.planner.clone()
+                };
+                let sp = shortest_path(&w.obstacles, [w.start.x, w.start.y], w.goal, &opts)
+                    .with_context(|| format!("planning in task {name}"))?;
+                let png = out.join(format!("{name}.png"));
+                let label = format!(
+                    "shortest collision-free: {:.2} m, >= {} steps",
+                    sp.lower_m, sp.min_steps
+                );
+                report::plot::plot_paths(
+                    &png,
+                    &w,
+                    &[],
+                    Some((sp.drawable_path(), label)),
+                    &format!("World {name}: obstacles and lower-bound path"),
+                    args.options.figures.size,
+                )?;
+                println!("wrote {}", png.display());
             }
         }
         other => bail!("unknown command '{other}'\n{USAGE}"),

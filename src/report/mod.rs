@@ -1,6 +1,7 @@
 //! Run directories, metrics, the shortest-path lower bound, the paper's
 //! plots and the comparison tables. No ROS, no simulator: plain data in,
 //! files out. Definitions of every metric are in `docs/report.md`.
+pub mod convert;
 pub mod episode;
 pub mod error;
 pub mod figures;

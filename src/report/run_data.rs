@@ -124,12 +124,7 @@ pub fn finish_run(
 ) -> Result<(LoadedRun, Vec<PathBuf>), ReportError> {
     let run = LoadedRun::load(root, opts)?;
     run.write_summary()?;
-    let pngs = write_figures(
-        &[&run],
-        &RunFiles::new(&run.root).plots_dir(),
-        opts,
-        false,
-    )?;
+    let pngs = write_figures(&[&run], &RunFiles::new(&run.root).plots_dir(), opts, false)?;
     Ok((run, pngs))
 }
 

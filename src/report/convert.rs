@@ -1,0 +1,190 @@
+//! From the other layers' types to the report's: the one file that names
+//! `model` and `rl` types (plus [`WorldMap2d::from_task`]).
+
+use super::episode::{EpisodeRecord, Outcome};
+use super::path_record::PathRecord;
+use super::world_map::{Obstacle2d, WorldMap2d};
+use crate::model::{Footprint2d, TaskSpec, World};
+use crate::rl;
+
+impl From<&Footprint2d> for Obstacle2d {
+    fn from(f: &Footprint2d) -> Self {
+        match f {
+            Footprint2d::Circle { center, radius } => Obstacle2d::Circle {
+                center: [center.x, center.y],
+                radius: *radius,
+            },
+            Footprint2d::Polygon { vertices } => Obstacle2d::Polygon {
+                vertices: vertices.iter().map(|p| [p.x, p.y]).collect(),
+            },
+        }
+    }
+}
+
+impl From<rl::Outcome> for Outcome {
+    fn from(o: rl::Outcome) -> Self {
+        match o {
+            rl::Outcome::Goal => Outcome::Goal,
+            rl::Outcome::Collision => Outcome::Collision,
+            rl::Outcome::Timeout => Outcome::Timeout,
+        }
+    }
+}
+
+/// `success_rate_rolling` is left at 0: [`super::RunDir::append_episode`]
+/// fills it in from the rows before.
+impl From<&rl::EpisodeRecord> for EpisodeRecord {
+    fn from(r: &rl::EpisodeRecord) -> Self {
+        Self {
+            episode: r.episode,
+            steps: r.steps,
+            episode_return: r.total_reward,
+            outcome: r.outcome.into(),
+            epsilon: r.epsilon,
+            mean_loss: r.mean_loss,
+            wall_time_s: r.wall_time_s,
+            env_steps_per_s: r.env_steps_per_s,
+            success_rate_rolling: 0.0,
+        }
+    }
+}
+
+/// The trainer's greedy path starts with the start pose and adds one pose
+/// per control step, as [`PathRecord`] expects.
+impl From<&rl::EvalResult> for PathRecord {
+    fn from(e: &rl::EvalResult) -> Self {
+        Self {
+            poses: e.path.clone(),
+            outcome: Some(e.outcome.into()),
+        }
+    }
+}
+
+impl WorldMap2d {
+    /// The map of a task: the footprints of every model of `world` plus the
+    /// task's temporary obstacles, its start and goal. `robot_radius` is
+    /// usually `Robot::footprint_radius()`, `goal_tolerance` the reward's
+    /// `goal_distance` (`c_d`).
+    pub fn from_task(
+        world: &World,
+        task: &TaskSpec,
+        robot_radius: f64,
+        goal_tolerance: f64,
+    ) -> Self {
+        let mut obstacles: Vec<Obstacle2d> =
+            world.footprint_2d().iter().map(Obstacle2d::from).collect();
+        for o in &task.obstacles {
+            obstacles.extend(
+                o.to_world_model()
+                    .footprint_2d()
+                    .iter()
+                    .map(Obstacle2d::from),
+            );
+        }
+        Self {
+            name: task.name.clone(),
+            obstacles,
+            start: task.start_pose(),
+            goal: task.goal,
+            goal_tolerance,
+            robot_radius,
+            bounds: None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ObstacleShape, ObstacleSpec, Pose2};
+    use nalgebra::Point2;
+
+    #[test]
+    fn footprints_and_records_convert() {
+        let c = Footprint2d::Circle {
+            center: Point2::new(1.0, 2.0),
+            radius: 0.5,
+        };
+        assert_eq!(
+            Obstacle2d::from(&c),
+            Obstacle2d::Circle {
+                center: [1.0, 2.0],
+                radius: 0.5
+            }
+        );
+        let p = Footprint2d::Polygon {
+            vertices: vec![
+                Point2::new(0.0, 0.0),
+                Point2::new(1.0, 0.0),
+                Point2::new(0.0, 1.0),
+            ],
+        };
+        assert_eq!(
+            Obstacle2d::from(&p),
+            Obstacle2d::Polygon {
+                vertices: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]
+            }
+        );
+        let r = rl::EpisodeRecord {
+            episode: 3,
+            steps: 40,
+            total_reward: -12.5,
+            outcome: rl::Outcome::Timeout,
+            epsilon: 0.5,
+            mean_loss: Some(0.25),
+            wall_time_s: 0.04,
+            env_steps_per_s: 1000.0,
+            path_length_m: 1.2,
+            learn_steps: 99,
+        };
+        let e = EpisodeRecord::from(&r);
+        assert_eq!((e.episode, e.steps, e.outcome), (3, 40, Outcome::Timeout));
+        assert_eq!((e.episode_return, e.mean_loss), (-12.5, Some(0.25)));
+        let ev = rl::EvalResult {
+            outcome: rl::Outcome::Goal,
+            steps: 1,
+            total_reward: 1.0,
+            path: vec![Pose2::new(0.0, 0.0, 0.0), Pose2::new(0.03, 0.0, 0.0)],
+            path_length_m: 0.03,
+        };
+        let pr = PathRecord::from(&ev);
+        assert_eq!(pr.steps(), 1);
+        assert_eq!(pr.outcome, Some(Outcome::Goal));
+    }
+
+    #[test]
+    fn task_map_includes_temporary_obstacles() {
+        let world = World {
+            name: "empty".into(),
+            models: vec![],
+            source: "empty.world".into(),
+        };
+        let task = TaskSpec {
+            name: "t".into(),
+            world: "empty.world".into(),
+            start: [-1.0, 0.0, 0.5],
+            goal: [1.0, 0.0],
+            episodes: 0,
+            paper_steps: None,
+            paper_path_length_m: None,
+            obstacles: vec![ObstacleSpec {
+                name: "bin".into(),
+                pose: [0.0, 0.0, 0.0],
+                shape: ObstacleShape::Cylinder {
+                    radius: 0.2,
+                    height: 0.4,
+                },
+            }],
+            description: String::new(),
+        };
+        let m = WorldMap2d::from_task(&world, &task, 0.1, 0.2);
+        assert_eq!(m.obstacles.len(), 1);
+        assert!(
+            matches!(m.obstacles[0], Obstacle2d::Circle { radius, .. } if (radius - 0.2).abs() < 1e-12)
+        );
+        assert_eq!(
+            (m.start.yaw, m.goal, m.robot_radius, m.goal_tolerance),
+            (0.5, [1.0, 0.0], 0.1, 0.2)
+        );
+    }
+}
