@@ -4,15 +4,16 @@ use super::error::ReportError;
 use super::metrics::{rolling_success, MeanSd};
 use super::paper::{algorithm_label, algorithm_order, paper_steps, world_order};
 use super::plot::{
-    plot_bars, plot_curves, plot_paths, Bar, BarGroup, BarSeries, CurvePlot, CurveSet,
-    LabeledPath, PlotSize,
+    plot_bars, plot_curves, plot_paths, Bar, BarGroup, BarSeries, CurvePlot, CurveSet, LabeledPath,
+    PlotSize,
 };
-use super::run_data::LoadedRun;
+use super::run_data::{LoadedRun, ReportOptions};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Options of the figures.
+/// Options of the figures. The success figure's window and threshold line
+/// are the convergence window and fraction of [`ReportOptions`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FigureOptions {
@@ -20,9 +21,6 @@ pub struct FigureOptions {
     pub size: PlotSize,
     /// Moving-average window of the reward figure (default: 10 episodes).
     pub moving_average: usize,
-    /// Window of the rolling success rate figure (default: 20 episodes,
-    /// the convergence window).
-    pub success_window: usize,
 }
 
 impl Default for FigureOptions {
@@ -30,15 +28,20 @@ impl Default for FigureOptions {
         Self {
             size: PlotSize::default(),
             moving_average: 10,
-            success_window: 20,
         }
     }
 }
 
+/// Runs of one algorithm in one world.
+pub type AlgorithmRuns<'a> = (String, Vec<&'a LoadedRun>);
+/// A world name and its runs by algorithm.
+pub type WorldRuns<'a> = (String, Vec<AlgorithmRuns<'a>>);
+
+type Sorted<'a> = BTreeMap<(usize, String), BTreeMap<(usize, String), Vec<&'a LoadedRun>>>;
+
 /// Runs grouped by world (paper order first), each group by algorithm.
-pub fn group_by_world<'a>(runs: &[&'a LoadedRun]) -> Vec<(String, Vec<(String, Vec<&'a LoadedRun>)>)> {
-    let mut worlds: BTreeMap<(usize, String), BTreeMap<(usize, String), Vec<&LoadedRun>>> =
-        BTreeMap::new();
+pub fn group_by_world<'a>(runs: &[&'a LoadedRun]) -> Vec<WorldRuns<'a>> {
+    let mut worlds: Sorted<'a> = BTreeMap::new();
     for r in runs {
         worlds
             .entry(world_order(&r.summary.meta.world))
@@ -62,7 +65,11 @@ fn file_name(kind: &str, world: &str) -> String {
 }
 
 fn seed_text(r: &LoadedRun) -> String {
-    r.summary.meta.seed.map(|s| format!(" seed {s}")).unwrap_or_default()
+    r.summary
+        .meta
+        .seed
+        .map(|s| format!(" seed {s}"))
+        .unwrap_or_default()
 }
 
 /// Draws, for every world among `runs`: `reward_WORLD.png` (return per
@@ -74,14 +81,20 @@ fn seed_text(r: &LoadedRun) -> String {
 pub fn write_figures(
     runs: &[&LoadedRun],
     out_dir: &Path,
-    opts: &FigureOptions,
+    report: &ReportOptions,
     steps_plot: bool,
 ) -> Result<Vec<PathBuf>, ReportError> {
+    let opts = &report.figures;
+    let conv = report.convergence;
     std::fs::create_dir_all(out_dir).map_err(|e| ReportError::io(out_dir, e))?;
     let mut written = Vec::new();
     let groups = group_by_world(runs);
     for (world, algs) in &groups {
-        let wname = if world.is_empty() { "unnamed world".to_string() } else { world.clone() };
+        let wname = if world.is_empty() {
+            "unnamed world".to_string()
+        } else {
+            world.clone()
+        };
         let returns: Vec<CurveSet> = algs
             .iter()
             .map(|(a, rs)| CurveSet {
@@ -124,7 +137,7 @@ pub fn write_figures(
                         .map(|r| {
                             let s: Vec<bool> =
                                 r.episodes.iter().map(|e| e.outcome.is_success()).collect();
-                            rolling_success(&s, opts.success_window)
+                            rolling_success(&s, conv.window)
                         })
                         .collect(),
                     color: algorithm_order(a).0,
@@ -138,11 +151,15 @@ pub fn write_figures(
                 &CurvePlot {
                     title: format!(
                         "Success rate over the last {} episodes, {wname}",
-                        opts.success_window
+                        conv.window
                     ),
                     y_label: "success rate".into(),
                     moving_average: 1,
                     y_range: Some((0.0, 1.02)),
+                    reference: Some((
+                        conv.fraction,
+                        format!("{:.0} %: convergence threshold", conv.fraction * 100.0),
+                    )),
                     first_episode: first,
                     ..CurvePlot::default()
                 },
@@ -185,7 +202,14 @@ pub fn write_figures(
                 )
             });
             let p = out_dir.join(file_name("paths", world));
-            plot_paths(&p, &map, &paths, shortest, &format!("Greedy paths, {wname}"), opts.size)?;
+            plot_paths(
+                &p,
+                &map,
+                &paths,
+                shortest,
+                &format!("Greedy paths, {wname}"),
+                opts.size,
+            )?;
             written.push(p);
         }
     }
@@ -200,7 +224,7 @@ pub fn write_figures(
 /// Fig. 16: greedy steps per world, ours (mean +- sd over the seeds whose
 /// greedy path reached the goal) beside the paper's, lower bound dashed.
 fn steps_figure(
-    groups: &[(String, Vec<(String, Vec<&LoadedRun>)>)],
+    groups: &[WorldRuns<'_>],
     out_dir: &Path,
     opts: &FigureOptions,
 ) -> Result<Option<PathBuf>, ReportError> {
@@ -259,7 +283,11 @@ fn steps_figure(
             .map(|b| b.min_steps as f64);
         if bars.iter().any(Option::is_some) {
             bar_groups.push(BarGroup {
-                label: if world.is_empty() { "unnamed".into() } else { world.clone() },
+                label: if world.is_empty() {
+                    "unnamed".into()
+                } else {
+                    world.clone()
+                },
                 bars,
                 reference,
             });

@@ -35,6 +35,9 @@ pub struct CurvePlot {
     pub y_range: Option<(f64, f64)>,
     /// Number of the first episode, for the x axis (default: 1).
     pub first_episode: u32,
+    /// A dashed horizontal line at this value, with its legend text
+    /// (default: none).
+    pub reference: Option<(f64, String)>,
 }
 
 impl Default for CurvePlot {
@@ -46,6 +49,7 @@ impl Default for CurvePlot {
             moving_average: 10,
             y_range: None,
             first_episode: 1,
+            reference: None,
         }
     }
 }
@@ -111,22 +115,51 @@ pub fn plot_curves(
     for (s, a) in sets.iter().zip(&smooth) {
         let c = palette(s.color);
         let n = s.runs.iter().filter(|r| !r.is_empty()).count();
-        let seeds = if n == 1 { "1 run".to_string() } else { format!("mean of {n} seeds") };
+        let seeds = if n == 1 {
+            "1 run".to_string()
+        } else {
+            format!("mean of {n} seeds")
+        };
         if ma > 1 {
             legend.push((
-                Swatch::Line { color: c.to_rgba(), width: 3 },
+                Swatch::Line {
+                    color: c.to_rgba(),
+                    width: 3,
+                },
                 format!("{}: moving average of {ma}", s.label),
             ));
             legend.push((
-                Swatch::Line { color: c.mix(0.45), width: 1 },
+                Swatch::Line {
+                    color: c.mix(0.45),
+                    width: 1,
+                },
                 format!("{}: per episode, {seeds}", s.label),
             ));
         } else {
-            legend.push((Swatch::Line { color: c.to_rgba(), width: 3 }, format!("{}, {seeds}", s.label)));
+            legend.push((
+                Swatch::Line {
+                    color: c.to_rgba(),
+                    width: 3,
+                },
+                format!("{}, {seeds}", s.label),
+            ));
         }
         if a.iter().any(|m| m.sd.is_some()) {
-            legend.push((Swatch::Band { color: c.mix(0.2) }, format!("{}: ±1 sd over seeds", s.label)));
+            legend.push((
+                Swatch::Band { color: c.mix(0.2) },
+                format!("{}: ±1 sd over seeds", s.label),
+            ));
         }
+    }
+
+    if let Some((_, label)) = &spec.reference {
+        legend.push((
+            Swatch::Dashed {
+                color: BLACK.mix(0.7),
+                width: 2,
+            },
+            label.clone(),
+        ));
     }
 
     ensure_parent(path)?;
@@ -187,6 +220,16 @@ pub fn plot_curves(
             .draw_series(LineSeries::new(
                 a.iter().enumerate().map(|(i, m)| (xs(i), m.mean)),
                 c.stroke_width(3),
+            ))
+            .map_err(&err)?;
+    }
+    if let Some((v, _)) = &spec.reference {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x0, *v), (x1, *v)],
+                10,
+                6,
+                BLACK.mix(0.7).stroke_width(2),
             ))
             .map_err(&err)?;
     }
