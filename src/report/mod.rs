@@ -1,13 +1,14 @@
 //! Run directories, metrics, the shortest-path lower bound, the paper's
 //! plots and the comparison tables. No ROS, no simulator: plain data in,
 //! files out. Definitions of every metric are in `docs/report.md`.
+pub mod convert;
 pub mod episode;
 pub mod error;
 pub mod figures;
 pub mod metrics;
 pub mod paper;
-pub mod plot;
 pub mod path_record;
+pub mod plot;
 pub mod run_data;
 pub mod run_dir;
 pub mod shortest_path;
@@ -17,12 +18,12 @@ pub mod world_map;
 
 pub use episode::{EpisodeRecord, Outcome, EPISODE_COLUMNS};
 pub use error::ReportError;
+pub use figures::{write_figures, FigureOptions};
 pub use metrics::{ConvergenceOptions, MeanSd, Smoothness};
 pub use path_record::PathRecord;
+pub use run_data::{finish_run, LoadedRun, ReportOptions};
 pub use run_dir::{read_episodes, RunDir, RunDirOptions, RunFiles};
 pub use shortest_path::{shortest_path, PlannerOptions, ShortestPath};
-pub use figures::{write_figures, FigureOptions};
-pub use run_data::{finish_run, LoadedRun, ReportOptions};
 pub use summary::{BoundSummary, GreedySummary, RunMeta, RunSummary};
 pub use table::{markdown_tables, steps_table};
 pub use world_map::{Obstacle2d, WorldMap2d};
