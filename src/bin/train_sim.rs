@@ -1,0 +1,353 @@
+//! In-process training and driving, without ROS: `rl::Trainer` over
+//! `rl::SimEnv` on a task of `config/tasks.yaml`, and the navigation core of
+//! `navigate_node` driving a trained model through a task in the same
+//! simulator (temporary obstacles added during the run, as the corridor test
+//! does over ROS). Used to make the shipped model in `models/trained/` and to
+//! check a model quickly before a ROS run.
+//!
+//! ```text
+//! pd_train_sim train --out DIR [--task mixed1] [--episodes N] [--seed S]
+//!                    [--algorithm pro_dueling|dqn|dueling|per] [--config config/agent.yaml]
+//!                    [--random-tasks discrete,u_shape,mixed1,mixed2,empty]   (task or world names)
+//! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--world NAME] [--start X,Y,YAW] [--goal X,Y]
+//!                    [--spawn-after N] [--max-steps N] [--seed S]
+//! ```
+//!
+//! `--random-tasks` trains on a new random start and goal every episode,
+//! each in one of the named tasks' worlds chosen at random (see
+//! [`RandomTasks`]): a model for driving anywhere rather than one route.
+//!
+//! `train` writes `DIR/config.yaml`, `DIR/episodes.csv`, `DIR/model.safetensors`,
+//! `DIR/eval_path.csv` (the greedy path after training) and prints one line per
+//! episode. `drive` prints the result as the JSON `navigate_node` publishes
+//! (without the ROS-only fields).
+
+use anyhow::{anyhow, bail, Context, Result};
+use pro_dueling::model::{self, ModelSearchPath, Pose2, TaskSpec};
+use pro_dueling::report::{self, PathRecord, RunDir};
+use pro_dueling::rl::sim_env::{SimEnv, SimEnvConfig};
+use pro_dueling::rl::{Algorithm, EnvError, Observation, RlConfig, RobotEnv, Task, Trainer};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use pro_dueling::ros::navigate::{load_policy, NavStep, Navigator, NavigatorConfig};
+use pro_dueling::sim::{SimConfig, Simulator};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `--key value` pairs after the subcommand.
+fn options(args: &[String]) -> Result<HashMap<String, String>> {
+    let mut map = HashMap::new();
+    let mut it = args.iter();
+    while let Some(k) = it.next() {
+        let key = k.strip_prefix("--").ok_or_else(|| anyhow!("expected --option, got {k:?}"))?;
+        let value = it.next().ok_or_else(|| anyhow!("--{key} needs a value"))?;
+        map.insert(key.to_string(), value.clone());
+    }
+    Ok(map)
+}
+
+fn parse<T: std::str::FromStr>(o: &HashMap<String, String>, key: &str, default: T) -> Result<T>
+where
+    T::Err: std::fmt::Display,
+{
+    match o.get(key) {
+        None => Ok(default),
+        Some(v) => v.parse().map_err(|e| anyhow!("--{key} {v:?}: {e}")),
+    }
+}
+
+fn task(name: &str) -> Result<TaskSpec> {
+    let path = root().join("config/tasks.yaml");
+    let tasks = model::load_tasks(&path)?;
+    model::find_task(&tasks, name)
+        .cloned()
+        .ok_or_else(|| anyhow!("no task {name:?} in {}", path.display()))
+}
+
+fn simulator(task: &TaskSpec, seed: u64) -> Result<Simulator> {
+    simulator_in(&task.world_path(&root()), task.start_pose(), seed)
+}
+
+fn simulator_in(world: &std::path::Path, spawn: Pose2, seed: u64) -> Result<Simulator> {
+    let search = ModelSearchPath::from_env(&root());
+    let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
+    let world = model::load_world(world, &search)?;
+    let cfg = SimConfig { seed, spawn, ..SimConfig::default() };
+    Ok(Simulator::new(&robot, &world, cfg)?)
+}
+
+/// One world of [`RandomTasks`]: its simulator and where to sample.
+struct Arena {
+    name: String,
+    env: SimEnv,
+    /// `[xmin, xmax, ymin, ymax]` of the world's obstacles (walls), m.
+    bounds: [f64; 4],
+}
+
+/// Random tasks: every episode a world, a start and a goal drawn from a
+/// seeded RNG, with at least `clearance` m free around both (checked with
+/// the laser looking both ways) and `distance` m apart.
+///
+/// The trainer has one fixed goal, but what the agent sees does not depend
+/// on where the world is: only the laser and the goal's distance and bearing
+/// (state section of DESIGN.md). So the poses this environment reports are
+/// the true poses shifted by `trainer goal - true goal`: the trainer's goal
+/// then lies exactly where the true goal is relative to the robot, and
+/// distances (path lengths) are unchanged.
+struct RandomTasks {
+    arenas: Vec<Arena>,
+    rng: ChaCha8Rng,
+    current: usize,
+    shift: [f64; 2],
+    clearance: f32,
+    distance: (f64, f64),
+}
+
+impl RandomTasks {
+    fn shifted(&self, obs: Observation) -> Observation {
+        let pose = Pose2::new(obs.pose.x + self.shift[0], obs.pose.y + self.shift[1], obs.pose.yaw);
+        Observation { pose, ..obs }
+    }
+
+    /// Smallest valid range seen from `(x, y)` looking both ways, and
+    /// whether the robot touches anything there.
+    fn free(env: &mut SimEnv, x: f64, y: f64) -> Result<(f32, bool), EnvError> {
+        let mut min = f32::INFINITY;
+        let mut touching = false;
+        for yaw in [0.0, std::f64::consts::PI] {
+            let o = env.reset(Pose2::new(x, y, yaw), [x, y])?;
+            touching |= o.collided;
+            for &r in &o.ranges {
+                // -inf: closer than range_min, i.e. very close.
+                let r = if r == f32::NEG_INFINITY { 0.0 } else { r };
+                if !r.is_nan() {
+                    min = min.min(r);
+                }
+            }
+        }
+        Ok((min, touching))
+    }
+
+    fn sample_point(&mut self, near: Option<[f64; 2]>) -> Result<Option<[f64; 2]>, EnvError> {
+        let margin = f64::from(self.clearance);
+        for _ in 0..500 {
+            let b = self.arenas[self.current].bounds;
+            let x = self.rng.gen_range(b[0] + margin..b[1] - margin);
+            let y = self.rng.gen_range(b[2] + margin..b[3] - margin);
+            if let Some(p) = near {
+                let d = (x - p[0]).hypot(y - p[1]);
+                if d < self.distance.0 || d > self.distance.1 {
+                    continue;
+                }
+            }
+            let (min, touching) = Self::free(&mut self.arenas[self.current].env, x, y)?;
+            if !touching && min >= self.clearance {
+                return Ok(Some([x, y]));
+            }
+        }
+        Ok(None)
+    }
+}
+
+impl RobotEnv for RandomTasks {
+    fn reset(&mut self, _start: Pose2, goal: [f64; 2]) -> Result<Observation, EnvError> {
+        loop {
+            self.current = self.rng.gen_range(0..self.arenas.len());
+            let Some(s) = self.sample_point(None)? else { continue };
+            let Some(g) = self.sample_point(Some(s))? else { continue };
+            let yaw = self.rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+            self.shift = [goal[0] - g[0], goal[1] - g[1]];
+            let obs = self.arenas[self.current].env.reset(Pose2::new(s[0], s[1], yaw), g)?;
+            return Ok(self.shifted(obs));
+        }
+    }
+
+    fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), EnvError> {
+        self.arenas[self.current].env.start_step(linear, angular)
+    }
+
+    fn finish_step(&mut self) -> Result<Observation, EnvError> {
+        let obs = self.arenas[self.current].env.finish_step()?;
+        Ok(self.shifted(obs))
+    }
+}
+
+/// The world of a task, or a world of `worlds/` by name.
+fn arena(name: &str, seed: u64) -> Result<Arena> {
+    let path = match task(name) {
+        Ok(t) => t.world_path(&root()),
+        Err(_) => pro_dueling::ros::params::resolve_world(name, &root()),
+    };
+    let search = ModelSearchPath::from_env(&root());
+    let world = model::load_world(&path, &search)?;
+    let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    for f in world.footprint_2d() {
+        let ob = report::Obstacle2d::from(&f).bounds();
+        b = [b[0].min(ob[0]), b[1].max(ob[1]), b[2].min(ob[2]), b[3].max(ob[3])];
+    }
+    if !b.iter().all(|v| v.is_finite()) || b[1] - b[0] < 2.0 || b[3] - b[2] < 2.0 {
+        // No walls (the empty world): a 6 m square, like the mixed worlds.
+        b = [-3.0, 3.0, -3.0, 3.0];
+    }
+    let env = SimEnv::new(simulator_in(&path, Pose2::default(), seed)?, SimEnvConfig::default())?;
+    Ok(Arena { name: name.to_string(), env, bounds: b })
+}
+
+fn train(o: &HashMap<String, String>) -> Result<()> {
+    let out = PathBuf::from(o.get("out").ok_or_else(|| anyhow!("train needs --out DIR"))?);
+    let spec = task(o.get("task").map_or("mixed1", String::as_str))?;
+    let config_path = o.get("config").map_or_else(|| root().join("config/agent.yaml"), PathBuf::from);
+    let mut cfg = RlConfig::load(&config_path)?;
+    let seed: u64 = parse(o, "seed", cfg.agent.seed)?;
+    cfg.agent.seed = seed;
+    if let Some(a) = o.get("algorithm") {
+        cfg.agent.algorithm = serde_yaml_ng::from_str::<Algorithm>(a).map_err(|e| anyhow!("--algorithm {a:?}: {e}"))?;
+    }
+    let cfg = cfg.resolved();
+    let episodes: u32 = parse(o, "episodes", spec.episodes.max(1))?;
+    let t = Task { start: spec.start_pose(), goal: spec.goal, max_steps: cfg.trainer.max_steps };
+    let mut env: Box<dyn RobotEnv> = match o.get("random-tasks") {
+        None => Box::new(SimEnv::new(simulator(&spec, seed)?, SimEnvConfig::default())?),
+        Some(list) => {
+            let arenas = list.split(',').map(|n| arena(n.trim(), seed)).collect::<Result<Vec<_>>>()?;
+            for a in &arenas {
+                println!("random tasks in {}: x {:.2}..{:.2}, y {:.2}..{:.2}", a.name, a.bounds[0], a.bounds[1], a.bounds[2], a.bounds[3]);
+            }
+            Box::new(RandomTasks {
+                arenas,
+                rng: ChaCha8Rng::seed_from_u64(seed),
+                current: 0,
+                shift: [0.0, 0.0],
+                clearance: 0.4,
+                distance: (1.0, 7.0),
+            })
+        }
+    };
+    let mut trainer = Trainer::new(cfg.clone(), t)?;
+    let mut run = RunDir::create(&out, &cfg)?;
+    let t0 = std::time::Instant::now();
+    let mut steps = 0u64;
+    trainer.run(
+        &mut *env,
+        episodes,
+        &mut |r| {
+            steps += u64::from(r.steps);
+            println!(
+                "episode {:4} steps {:3} return {:8.1} {:9} epsilon {:.3} {:.0} steps/s",
+                r.episode,
+                r.steps,
+                r.total_reward,
+                r.outcome.as_str(),
+                r.epsilon,
+                r.env_steps_per_s
+            );
+            run.append_episode(r.into())
+                .map(|_| ())
+                .map_err(|e| pro_dueling::rl::RlError::Callback { episode: r.episode, message: e.to_string() })
+        },
+        None,
+    )?;
+    let wall = t0.elapsed().as_secs_f64();
+    trainer.save_model(&out.join("model.safetensors"))?;
+    // The greedy path on the named task (not a random one).
+    let mut task_env = SimEnv::new(simulator(&spec, seed)?, SimEnvConfig::default())?;
+    let eval = trainer.evaluate(&mut task_env)?;
+    run.write_eval_path(&PathRecord::from(&eval))?;
+    let goals = trainer.records().iter().rev().take(50).filter(|r| r.outcome == pro_dueling::rl::Outcome::Goal).count();
+    println!(
+        "trained {} on {} for {episodes} episodes (seed {seed}) in {wall:.1} s, {:.0} env steps/s; \
+         goals in the last 50: {goals}; greedy: {} in {} steps, {:.3} m",
+        cfg.agent.algorithm.as_str(),
+        spec.name,
+        steps as f64 / wall.max(1e-9),
+        eval.outcome.as_str(),
+        eval.steps,
+        eval.path_length_m
+    );
+    Ok(())
+}
+
+fn numbers(text: &str, what: &str) -> Result<Vec<f64>> {
+    text.split(',').map(|s| s.trim().parse::<f64>()).collect::<Result<_, _>>().with_context(|| format!("--{what} {text:?}"))
+}
+
+/// SimEnv reports contacts; navigate_node cannot see them, so neither does
+/// this check.
+fn without_contacts(obs: Observation) -> Observation {
+    Observation { collided: false, ..obs }
+}
+
+fn drive(o: &HashMap<String, String>) -> Result<()> {
+    let model = o.get("model").ok_or_else(|| anyhow!("drive needs --model FILE_OR_RUN_DIR"))?;
+    let spec = task(o.get("task").map_or("corridor", String::as_str))?;
+    let goal = match o.get("goal") {
+        None => spec.goal,
+        Some(g) => match numbers(g, "goal")?[..] {
+            [x, y] => [x, y],
+            _ => bail!("--goal X,Y needs two numbers, got {g:?}"),
+        },
+    };
+    let start = match o.get("start") {
+        None => spec.start_pose(),
+        Some(s) => match numbers(s, "start")?[..] {
+            [x, y, yaw] => Pose2::new(x, y, yaw),
+            _ => bail!("--start X,Y,YAW needs three numbers, got {s:?}"),
+        },
+    };
+    let world = match o.get("world") {
+        None => spec.world_path(&root()),
+        Some(w) => pro_dueling::ros::params::resolve_world(w, &root()),
+    };
+    let spawn_after: u32 = parse(o, "spawn-after", 10)?;
+    let max_steps: u32 = parse(o, "max-steps", 1000)?;
+    let seed: u64 = parse(o, "seed", 0)?;
+    let (policy, path) = load_policy(model, &root())?;
+    let tolerance = policy.config().reward.goal_distance;
+    let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps });
+    let mut env = SimEnv::new(simulator_in(&world, start, seed)?, SimEnvConfig::default())?;
+    let mut obs = without_contacts(env.reset(start, goal)?);
+    nav.set_goal(goal);
+    let mut spawned = false;
+    let result = loop {
+        match nav.on_observation(&obs)? {
+            Some(NavStep::Drive { linear, angular, .. }) => {
+                if !spawned && nav.steps() > spawn_after {
+                    for ob in &spec.obstacles {
+                        env.simulator_mut().add_model(&ob.to_world_model())?;
+                    }
+                    spawned = true;
+                }
+                obs = without_contacts(env.step(linear, angular)?);
+            }
+            Some(NavStep::Finished(r)) => break r,
+            None => bail!("navigator idle during a run"),
+        }
+    };
+    let record = PathRecord {
+        poses: result.path.iter().map(|(p, _)| *p).collect(),
+        outcome: result.outcome.as_training_outcome().map(report::Outcome::from),
+    };
+    if let Some(csv) = o.get("path-csv") {
+        std::fs::write(csv, record.to_csv()).with_context(|| format!("writing {csv}"))?;
+    }
+    eprintln!("model {} in {} (task {}, its obstacles after {spawn_after} steps)", path.display(), world.display(), spec.name);
+    println!("{}", serde_json::to_string_pretty(&result)?);
+    Ok(())
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("train") => options(&args[1..]).and_then(|o| train(&o)),
+        Some("drive") => options(&args[1..]).and_then(|o| drive(&o)),
+        _ => Err(anyhow!("usage: pd_train_sim train --out DIR [...] | drive --model PATH [...] (see the source header)")),
+    };
+    if let Err(e) = result {
+        eprintln!("pd_train_sim: {e:#}");
+        std::process::exit(1);
+    }
+}
