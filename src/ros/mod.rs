@@ -13,6 +13,7 @@ pub mod publish;
 pub mod robot_frames;
 pub mod sim_node;
 pub mod throttle;
+pub mod train_node;
 
 pub use error::RosError;
 pub use params::{Mode, SimNodeParams};

@@ -1,0 +1,26 @@
+<launch>
+  <!-- The paper's experiment in the discrete world (config/tasks.yaml): trains
+       Pro-Dueling DQN (or algorithm:=dqn, ...) headless with the paper's
+       settings and finishes with its plots. -->
+  <arg name="algorithm" default="pro_dueling" doc="pro_dueling, dqn, dueling or per."/>
+  <arg name="reward" default="" doc="paper or sparse; empty = the configuration's choice for the algorithm."/>
+  <arg name="seed" default="1" doc="Seed of learner and simulator."/>
+  <arg name="episodes" default="0" doc="Episodes; 0 = the paper's number for this world."/>
+  <arg name="run_dir" default="" doc="Run directory; empty = PACKAGE/runs/discrete_ALGORITHM_seedSEED."/>
+  <arg name="resume" default="false" doc="Continue a killed run from its checkpoint."/>
+  <arg name="mode" default="lockstep" doc="Simulator mode: lockstep, fast or realtime."/>
+  <arg name="rviz" default="false" doc="Show the training in rviz."/>
+  <include file="$(find pro_dueling)/launch/train.launch">
+    <arg name="task" value="discrete"/>
+    <arg name="x" value="-2.5"/>
+    <arg name="y" value="-2.5"/>
+    <arg name="algorithm" value="$(arg algorithm)"/>
+    <arg name="reward" value="$(arg reward)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="episodes" value="$(arg episodes)"/>
+    <arg name="run_dir" value="$(arg run_dir)"/>
+    <arg name="resume" value="$(arg resume)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+</launch>
