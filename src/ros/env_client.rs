@@ -318,6 +318,37 @@ impl RosEnv {
         }
     }
 
+    /// Waits until the simulator subscribes to the command topic. A message
+    /// published before the subscriber's connection is up is lost (TCPROS
+    /// connects asynchronously), and in lockstep a lost command is a step that
+    /// never happens.
+    fn wait_for_command_subscriber(&self) -> Result<(), EnvError> {
+        let t0 = Instant::now();
+        let mut next_warning = self.cfg.warn_after_s;
+        while self.cmd.subscriber_count() == 0 {
+            let waited = t0.elapsed().as_secs_f64();
+            if waited >= self.cfg.give_up_after_s {
+                return Err(EnvError::Timeout {
+                    what: format!("a subscriber on {}", self.cfg.cmd_vel_topic),
+                    waited_s: waited,
+                });
+            }
+            if !rosrust::is_ok() {
+                return Err(backend("ROS is shutting down".into()));
+            }
+            if waited >= next_warning {
+                rosrust::ros_warn!(
+                    "train_node: nobody subscribes to {} yet ({:.0} s; is sim_node running?)",
+                    self.cfg.cmd_vel_topic,
+                    waited
+                );
+                next_warning += self.cfg.warn_after_s;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        Ok(())
+    }
+
     fn send(&self, linear: f64, angular: f64) -> Result<(), EnvError> {
         let mut t = Twist::default();
         t.linear.x = linear;
@@ -329,6 +360,7 @@ impl RosEnv {
 impl RobotEnv for RosEnv {
     fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<Observation, EnvError> {
         self.sent_at_scan = None;
+        self.wait_for_command_subscriber()?;
         if !self.cfg.lockstep {
             self.send(0.0, 0.0)?;
         }
