@@ -57,10 +57,13 @@ fn time(n: usize, mut f: impl FnMut()) -> (f64, f64) {
 }
 
 fn filled_agent(algorithm: Algorithm, rng: &mut ChaCha8Rng) -> anyhow::Result<Agent> {
-    let cfg = AgentConfig {
+    let mut cfg = AgentConfig {
         algorithm,
         ..Default::default()
     };
+    // Late-training exploration, so epsilon-greedy mostly runs the network.
+    cfg.exploration.start = 0.05;
+    cfg.exploration.end = 0.05;
     let mut agent = Agent::new(cfg, 14, 5)?;
     let mut s = [0.0f32; 14];
     let mut s2 = [0.0f32; 14];
