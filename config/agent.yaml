@@ -55,6 +55,7 @@ reward:
   goal_distance: 0.2           # c_d, metres
   collision_distance: 0.18     # c_o, metres from the laser at the robot centre
   use_contact: true            # a simulator contact also ends the episode as a collision
+  scale: 0.005                 # rewards x this before learning (Q in units of ~1); records keep the units above
 
 actions:                       # Table I
   linear_speed: 0.15           # m/s, constant

@@ -17,11 +17,12 @@
 //!
 //! and, in the safetensors `__metadata__`: `format`
 //! (`pro_dueling.checkpoint.v1`), `config` (the resolved configuration as
-//! YAML: exact float round trip) and `state` (JSON: counters, Adam step, RNG
-//! seed/stream/word position, replay position, task, episode records). The
-//! same JSON is written beside it as `<name>.json` for people to read; the
-//! copy inside the safetensors file is the one that is loaded, so the two
-//! files never need to be renamed together.
+//! YAML) and `state` (YAML: counters, Adam step, RNG seed/stream/word
+//! position, replay position, task, episode records). YAML because its float
+//! parsing round-trips exactly (serde_json's default parser may be one ULP
+//! off). The same content is written beside it as `<name>.json` for people
+//! to read; the copy inside the safetensors file is the one that is loaded,
+//! so the two files never need to be renamed together.
 //!
 //! A **model** file (`Trainer::save_model`) holds `online.*` only, with the
 //! `format` `pro_dueling.model.v1`, `config` and `shape` metadata; load it
@@ -306,12 +307,14 @@ pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
         task: tr.task,
         records: tr.records.clone(),
     };
-    let state_json = serde_json::to_string(&state).map_err(|e| ck_err(path, e.to_string()))?;
+    // YAML, not JSON: serde_json's default float parser can be one ULP off,
+    // and the records must survive a resume exactly.
+    let state_yaml = serde_yaml_ng::to_string(&state).map_err(|e| ck_err(path, e.to_string()))?;
     let config_yaml = tr.cfg.to_yaml()?;
     let meta = HashMap::from([
         ("format".to_string(), CHECKPOINT_FORMAT.to_string()),
         ("config".to_string(), config_yaml),
-        ("state".to_string(), state_json),
+        ("state".to_string(), state_yaml),
     ]);
     let bytes = ts.serialize(meta, path)?;
     write_atomic(path, &bytes)?;
@@ -335,7 +338,7 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
     }
     let cfg = f.config()?;
     let state: CheckpointState =
-        serde_json::from_str(f.meta("state")?).map_err(|e| ck_err(path, format!("state: {e}")))?;
+        serde_yaml_ng::from_str(f.meta("state")?).map_err(|e| ck_err(path, format!("state: {e}")))?;
     let shape = cfg.agent.shape(cfg.state.dim(), cfg.actions.len());
     if shape != state.shape {
         return Err(ck_err(path, format!("network shape {:?} does not match the config's {shape:?}", state.shape)));

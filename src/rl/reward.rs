@@ -1,19 +1,26 @@
 //! Rewards and episode outcomes: the paper's Eq. 5 and the sparse baseline.
 //!
-//! The paper gives no numbers. Chosen here (all in `config/agent.yaml`):
-//! - `C = 1` per step: the heading term must be small against the terminal
-//!   rewards, otherwise a robot that circles while facing the goal out-earns
-//!   one that reaches it. With gamma = 0.999 a 400-step timeout facing the
-//!   goal is worth at most sum 0.999^t ~ 330, so r_goal must be of that order.
+//! The paper gives no numbers (only that C and r_goal are positive integers
+//! and r_collide a negative one). Chosen here, all in `config/agent.yaml`:
 //! - `r_goal = +200`, `r_collide = -200`: the values of ROBOTIS'
 //!   turtlebot3_machine_learning DQN stages, which this paper's setup
 //!   (TurtleBot3, 5 actions, 0.15 m/s, +-1.5 rad/s) follows.
-//! - `c_d = 0.2 m`: the goal radius of the same ROBOTIS stages; about twice the
-//!   distance travelled in one 0.2 s control period at 0.15 m/s (0.03 m) plus
-//!   the robot radius, so the robot cannot step over the goal.
+//! - `C = 1` per step, the smallest positive integer: the heading term must
+//!   stay small against the terminal rewards. Trap: a timeout is a truncation
+//!   (bootstrapped), so with gamma = 0.999 the heading term alone is worth up
+//!   to C / (1 - gamma) = 1000 over the unbounded horizon, more than r_goal.
+//!   Forward motion at constant speed earns +C exactly while the goal distance
+//!   shrinks, so a policy that never arrives earns much less than that (about
+//!   +0.17 per step for the circling policies seen in experiments, i.e. ~170),
+//!   while reaching a goal 5 m away (~165 steps) is worth ~152 + 0.85 * 200 =
+//!   322. Raise `goal` if a run settles into circling.
+//! - `c_d = 0.2 m`: ROBOTIS' goal radius; about seven control periods of
+//!   travel at 0.15 m/s, so the robot cannot step over the goal.
 //! - `c_o = 0.18 m` measured from the laser at the robot centre: the footprint
-//!   radius 0.105 m plus 0.075 m of margin, which is 2.5 control periods of
-//!   travel; a laser-only collision test must fire before the body touches.
+//!   radius 0.105 m plus 0.075 m of margin (2.5 control periods of travel);
+//!   a laser-only collision test must fire before the body touches.
+//! - `scale = 0.005`: rewards are multiplied by this before learning (see the
+//!   field).
 
 use super::state::Features;
 use serde::{Deserialize, Serialize};
@@ -53,6 +60,14 @@ pub struct RewardConfig {
     /// contact (default: `true`; the paper only has the laser test, but a
     /// contact the laser misses, e.g. below `range_min`, is still a crash).
     pub use_contact: bool,
+    /// Factor applied to every reward before it is stored for learning, so
+    /// that the network learns Q in units where the terminal rewards are about
+    /// 1 (default: `0.005` = 1 / r_goal). Episode returns in the records stay
+    /// in the units above. Why: Adam moves each weight by about the learning
+    /// rate (1e-4) per step whatever the gradient scale, so Q-values in the
+    /// hundreds take tens of thousands of steps just to reach their scale;
+    /// Mnih et al. (2015) clip rewards to [-1, 1] for the same reason.
+    pub scale: f64,
 }
 
 impl Default for RewardConfig {
@@ -65,6 +80,7 @@ impl Default for RewardConfig {
             goal_distance: 0.2,
             collision_distance: 0.18,
             use_contact: true,
+            scale: 0.005,
         }
     }
 }
@@ -118,6 +134,9 @@ impl RewardConfig {
             if !v.is_finite() {
                 return Err(RlError::config(field, v, "must be finite"));
             }
+        }
+        if !(self.scale.is_finite() && self.scale > 0.0) {
+            return Err(RlError::config("reward.scale", self.scale, "must be > 0"));
         }
         for (field, v) in [
             ("reward.goal_distance", self.goal_distance),

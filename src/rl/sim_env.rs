@@ -146,4 +146,32 @@ mod tests {
         }
         assert!(collided);
     }
+
+    /// A short seeded Pro-Dueling run in an obstacle-free world: the goal is
+    /// 1.2 m away, 34 degrees to the right of the start heading. Defaults of
+    /// `config/agent.yaml` except a faster exploration decay and a shorter
+    /// episode, to fit a unit test. (With `reward.scale: 1`, i.e. Q-values in
+    /// the hundreds, this budget reaches the goal in about 2 of the last 10
+    /// episodes: the reason for the default scale.)
+    #[test]
+    fn pro_dueling_learns_open_world_goal() {
+        use crate::rl::{Outcome, RlConfig, Task, Trainer};
+        let mut cfg = RlConfig::default();
+        cfg.agent.exploration.decay = 0.85;
+        let task = Task { start: Pose2::new(0.0, 0.0, 0.6), goal: [1.2, 0.0], max_steps: 120 };
+        let mut e = env(vec![]);
+        let mut tr = Trainer::new(cfg, task).unwrap();
+        let mut outcomes = Vec::new();
+        tr.run(&mut e, 40, &mut |r| {
+            outcomes.push(r.outcome);
+            Ok(())
+        }, None)
+        .unwrap();
+        let last_goals = outcomes[30..].iter().filter(|o| **o == Outcome::Goal).count();
+        assert!(last_goals >= 7, "goals in the last 10 episodes: {last_goals}, outcomes {outcomes:?}");
+        let eval = tr.evaluate(&mut e).unwrap();
+        assert_eq!(eval.outcome, Outcome::Goal, "{eval:?}");
+        // Straight-line distance 1.2 m minus the 0.2 m goal radius; allow a detour.
+        assert!(eval.path_length_m < 1.6, "path {} m", eval.path_length_m);
+    }
 }

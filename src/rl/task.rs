@@ -68,6 +68,11 @@ impl TaskLogic {
         &self.raw
     }
 
+    /// Factor from reward units to learning units (`reward.scale`).
+    pub fn learning_scale(&self) -> f64 {
+        self.reward.scale
+    }
+
     /// Reward and end of episode for the state reached.
     pub fn judge(&self, f: &Features, contact: bool) -> Judgement {
         self.reward.judge(self.kind, f, contact)

@@ -278,8 +278,10 @@ impl Trainer {
             let obs = env.step(v, w)?;
             let f = self.logic.observe(&obs, goal, &mut self.next_state)?;
             let j = self.logic.judge(&f, obs.collided);
+            // The agent learns from scaled rewards; the record keeps paper units.
+            let r = (j.reward * self.logic.learning_scale()) as f32;
             self.agent
-                .observe(&self.state, a, j.reward as f32, &self.next_state, j.terminal.is_some())?;
+                .observe(&self.state, a, r, &self.next_state, j.terminal.is_some())?;
             if let Some(s) = self.agent.learn()? {
                 loss_sum += s.loss as f64;
                 loss_n += 1;
@@ -351,42 +353,6 @@ mod tests {
     use super::*;
     use crate::rl::agent::Algorithm;
     use crate::rl::test_env::KinematicEnv;
-
-    fn open_task() -> Task {
-        Task {
-            start: Pose2::new(-1.5, 0.0, std::f64::consts::FRAC_PI_2),
-            goal: [1.0, 0.5],
-            max_steps: 300,
-        }
-    }
-
-    fn cfg(algorithm: Algorithm, decay: f64) -> RlConfig {
-        let mut c = RlConfig::default();
-        c.agent.algorithm = algorithm;
-        c.agent.exploration.decay = decay;
-        c
-    }
-
-    #[test]
-    fn experiment() {
-        for (alg, c, rg) in [(Algorithm::ProDueling, 1.0, 2000.0)] {
-            let mut env = KinematicEnv::new(5.0, vec![]);
-            let mut config = cfg(alg, 0.93);
-            config.reward.heading = c;
-            config.reward.goal = rg;
-            config.reward.collision = -rg;
-            config.reward.kind = Some(crate::rl::RewardKind::Paper);
-            let mut tr = Trainer::new(config, open_task()).unwrap();
-            let t0 = Instant::now();
-            let mut line = String::new();
-            tr.run(&mut env, 60, &mut |r| { line.push(match r.outcome { Outcome::Goal => 'G', Outcome::Collision => 'C', Outcome::Timeout => 'T' }); Ok(()) }, None).unwrap();
-            let e = tr.evaluate(&mut env).unwrap();
-            let g = open_task().goal;
-            let dmin = e.path.iter().map(|p| (p.x - g[0]).hypot(p.y - g[1])).fold(f64::INFINITY, f64::min);
-            let pts: Vec<String> = e.path.iter().step_by(20).map(|p| format!("({:.2},{:.2})", p.x, p.y)).collect();
-            eprintln!("{alg:?} C={c} rg={rg}: {line} eval {:?} {} steps, {:.2} m, {:.1}s dmin {dmin:.2} {}", e.outcome, e.steps, e.path_length_m, t0.elapsed().as_secs_f64(), pts.join(" "));
-        }
-    }
 
     fn small_cfg(algorithm: Algorithm) -> RlConfig {
         let mut c = RlConfig::default();
@@ -556,8 +522,11 @@ mod tests {
         let mut tr = Trainer::new(c.clone(), near).unwrap();
         let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
         assert_eq!((rec.outcome, rec.steps), (Outcome::Goal, 1));
+        // The record is in paper units (C + r_goal), the replay in learning units.
+        assert_eq!(rec.total_reward, 201.0);
         let store = tr.agent().replay().store();
         assert_eq!(store.terminals[0], 1);
+        assert_eq!(store.rewards[0], (201.0 * 0.005) as f32);
         // Timeout: a 3-step limit in an open arena.
         let short = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [1.0, 1.0], max_steps: 3 };
         let mut tr = Trainer::new(c, short).unwrap();
