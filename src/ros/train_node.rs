@@ -114,7 +114,12 @@ pub struct ResolvedRun {
 /// Builds the learner configuration from the file and the overrides.
 pub fn resolve_config(params: &TrainNodeParams, task: &TaskSpec) -> anyhow::Result<(RlConfig, u32)> {
     let path = params.or_default(&params.config, "config/agent.yaml");
-    let mut cfg = RlConfig::load(&path)?;
+    // Parsed without resolving: the reward kind left open in the file must
+    // follow the algorithm chosen here.
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read the learner configuration {}", path.display()))?;
+    let mut cfg: RlConfig = serde_yaml_ng::from_str(&text)
+        .map_err(|e| RlError::ConfigParse { path: path.clone(), message: e.to_string() })?;
     if !params.algorithm.is_empty() {
         cfg.agent.algorithm = match params.algorithm.as_str() {
             "pro_dueling" => Algorithm::ProDueling,
