@@ -47,6 +47,19 @@ fn main() {
     // Bullet's headers trip -Wunused-parameter and friends; they are not ours.
     build.flag_if_supported("-Wno-unused-parameter");
     build.compile("pro_dueling_bullet");
+    // cxx-build leaves OUT_DIR/cxxbridge/crate/pro_dueling as a symlink back
+    // to this package's root. roslaunch and rostest look up node and test
+    // files by walking the package folder with os.walk(followlinks=True), so
+    // that link makes them recurse through target/ dozens of levels deep
+    // (exponentially once debug and release are both built), and rostest then
+    // finds "several" copies of every .test file. Nothing needs the link after
+    // compiling: our headers are found through include/.
+    if let Some(out) = std::env::var_os("OUT_DIR") {
+        let link = std::path::Path::new(&out).join("cxxbridge/crate/pro_dueling");
+        if link.is_symlink() {
+            let _ = std::fs::remove_file(&link);
+        }
+    }
 
     for flag in pkg_config(&["--libs"]) {
         if let Some(dir) = flag.strip_prefix("-L") {

@@ -27,13 +27,13 @@ fn value<T: std::str::FromStr>(args: &mut impl Iterator<Item = String>, flag: &s
 fn run() -> Result<()> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut opts = BenchOptions {
-        steps: 5000,
-        warmup: 200,
-        rounds: 3,
+        steps: 1000,
+        warmup: 100,
+        rounds: 10,
         world: root.join("worlds/empty.world"),
-        robot: root.join("urdf/turtlebot3_burger.urdf"),
+        robot: root.join("urdf/pro_dueling_burger.urdf"),
         sim_time: true,
-        speed: 0.15,
+        command: (0.15, 0.75),
         ping_only: None,
     };
     let mut args = std::env::args().skip(1);
@@ -95,25 +95,22 @@ fn print_report(opts: &BenchOptions, r: &BenchReport) {
     if r.lockstep.is_empty() {
         return;
     }
-    if let (Some(p), Some(l), Some(ratio)) = (
-        BenchReport::best(&r.ping_pong),
-        BenchReport::best(&r.lockstep),
-        r.ratio(),
-    ) {
+    if let (Some(ratio), Some(median)) = (r.ratio(), r.median_round_ratio()) {
         println!(
-            "best: ping-pong {:.0}/s, lockstep {:.0}/s, ratio {:.2} (goal >= 0.75)",
-            p.rate(),
-            l.rate(),
-            ratio
+            "all rounds: ping-pong {:.0}/s, lockstep {:.0}/s, ratio {:.2} (median round {:.2}; goal >= 0.75)",
+            BenchReport::total_rate(&r.ping_pong),
+            BenchReport::total_rate(&r.lockstep),
+            ratio,
+            median
         );
     }
-    let steps = (opts.rounds * (opts.steps + opts.warmup)) as f64;
+    // From a reset (origin, heading +x) the command drives a circle of
+    // radius v / w about (0, v / w).
+    let (v, w) = opts.command;
+    let radius = v / w;
+    let d = (r.final_xy[0]).hypot(r.final_xy[1] - radius);
     println!(
-        "checks: {} stamp errors; odometry x = {:.3} m after {} steps at {} m/s (expected {:.3} m)",
-        r.stamp_errors,
-        r.final_x,
-        steps,
-        opts.speed,
-        steps * opts.speed * r.period
+        "checks: {} stamp errors; after the last round the robot is {:.3} m from the centre of its commanded circle (radius {:.3} m)",
+        r.stamp_errors, d, radius
     );
 }

@@ -36,8 +36,9 @@ pub struct BenchOptions {
     /// Set `/use_sim_time` for the sim node, as `sim.launch` does (rosrust
     /// then subscribes the node to its own `/clock`).
     pub sim_time: bool,
-    /// Linear speed of every command, in m/s.
-    pub speed: f64,
+    /// Every command, linear m/s and angular rad/s (the robot drives in a
+    /// circle, so it never reaches a wall however long the run).
+    pub command: (f64, f64),
     /// Measure the ping-pong only (no sim node), with pongs of this many
     /// ranges.
     pub ping_only: Option<usize>,
@@ -84,20 +85,47 @@ pub struct BenchReport {
     pub period: f64,
     /// Steps whose scan stamp did not advance by exactly one period.
     pub stamp_errors: usize,
-    /// Robot x from odometry after all steps, in m.
-    pub final_x: f64,
+    /// Robot position from odometry after the last round, in m.
+    pub final_xy: [f64; 2],
 }
 
 impl BenchReport {
-    /// Best round of each loop (the machine is shared; the best round is the
-    /// one least disturbed).
+    /// Best round of a loop.
     pub fn best(list: &[Timings]) -> Option<&Timings> {
         list.iter().max_by(|a, b| a.rate().total_cmp(&b.rate()))
     }
 
-    /// Lockstep rate over ping-pong rate, best rounds.
+    /// Round trips per second over all rounds of a loop together.
+    pub fn total_rate(list: &[Timings]) -> f64 {
+        let n: usize = list.iter().map(|t| t.round_trips.len()).sum();
+        let s: f64 = list.iter().map(|t| t.total.as_secs_f64()).sum();
+        n as f64 / s.max(1e-12)
+    }
+
+    /// Lockstep rate over ping-pong rate, all rounds together. The two loops
+    /// alternate round by round, so both see the same drift in machine load
+    /// (on a shared machine the load changes more between minutes than
+    /// between the two halves of a round).
     pub fn ratio(&self) -> Option<f64> {
-        Some(Self::best(&self.lockstep)?.rate() / Self::best(&self.ping_pong)?.rate())
+        if self.lockstep.is_empty() || self.ping_pong.is_empty() {
+            return None;
+        }
+        Some(Self::total_rate(&self.lockstep) / Self::total_rate(&self.ping_pong))
+    }
+
+    /// Median over rounds of the per-round ratio.
+    pub fn median_round_ratio(&self) -> Option<f64> {
+        let mut r: Vec<f64> = self
+            .lockstep
+            .iter()
+            .zip(&self.ping_pong)
+            .map(|(l, p)| l.rate() / p.rate())
+            .collect();
+        if r.is_empty() {
+            return None;
+        }
+        r.sort_by(f64::total_cmp);
+        Some(r[r.len() / 2])
     }
 }
 
@@ -233,14 +261,15 @@ pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchRepo
         scan_samples,
         period: 0.0,
         stamp_errors: 0,
-        final_x: 0.0,
+        final_xy: [f64::NAN; 2],
     };
     for _ in 0..opts.rounds.max(1) {
         ping.run(opts.warmup)?;
         report.ping_pong.push(ping.run(opts.steps)?);
         if let (Some(lock), Some(sim)) = (lock.as_mut(), sim.as_mut()) {
-            lock.run(opts.warmup, opts.speed)?;
-            report.lockstep.push(lock.run(opts.steps, opts.speed)?);
+            lock.reset()?;
+            lock.run(opts.warmup, opts.command)?;
+            report.lockstep.push(lock.run(opts.steps, opts.command)?);
             sim.check_alive()?;
         }
         echo.check_alive()?;
@@ -248,7 +277,7 @@ pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchRepo
     if let Some(lock) = &lock {
         report.period = lock.period.unwrap_or(f64::NAN);
         report.stamp_errors = lock.stamp_errors;
-        report.final_x = lock.last_x;
+        report.final_xy = lock.last_xy;
     }
     Ok(report)
 }
@@ -343,7 +372,7 @@ impl PingClient {
 /// What the client keeps of one scan or odometry message.
 enum Heard {
     Scan { stamp_ns: i64, len: usize },
-    Odom { x: f64 },
+    Odom { x: f64, y: f64 },
 }
 
 struct LockstepClient {
@@ -354,7 +383,8 @@ struct LockstepClient {
     first_scan_len: usize,
     period: Option<f64>,
     stamp_errors: usize,
-    last_x: f64,
+    last_xy: [f64; 2],
+    reset: rosrust::Client<rosrust_msg::std_srvs::Empty>,
 }
 
 impl LockstepClient {
@@ -371,6 +401,7 @@ impl LockstepClient {
         let odom = rosrust::subscribe("odom", 100, move |m: rosrust_msg::nav_msgs::Odometry| {
             let _ = tx2.send(Heard::Odom {
                 x: m.pose.pose.position.x,
+                y: m.pose.pose.position.y,
             });
         })
         .map_err(|e| RosError::ros("subscribe to", "odom", e))?;
@@ -380,7 +411,10 @@ impl LockstepClient {
             let _ = sim.check_alive();
             publisher.subscriber_count() > 0 && scan.publisher_count() > 0
         })?;
+        let reset = rosrust::client::<rosrust_msg::std_srvs::Empty>("gazebo/reset_simulation")
+            .map_err(|e| RosError::ros("connect to", "gazebo/reset_simulation", e))?;
         let mut client = Self {
+            reset,
             publisher,
             heard,
             _subscribers: [scan, odom],
@@ -388,7 +422,7 @@ impl LockstepClient {
             first_scan_len: 0,
             period: None,
             stamp_errors: 0,
-            last_x: f64::NAN,
+            last_xy: [f64::NAN; 2],
         };
         // The sim publishes (latched) its first observation at start-up.
         client.first_scan_len = client.next_scan()?.1;
@@ -413,7 +447,7 @@ impl LockstepClient {
                     return Ok((stamp_ns, len));
                 }
                 Ok(Heard::Scan { .. }) => continue,
-                Ok(Heard::Odom { x }) => self.last_x = x,
+                Ok(Heard::Odom { x, y }) => self.last_xy = [x, y],
                 Err(_) => {
                     return Err(RosError::ros(
                         "hear back on",
@@ -425,13 +459,28 @@ impl LockstepClient {
         }
     }
 
-    fn run(&mut self, n: usize, speed: f64) -> Result<Timings, RosError> {
+    /// `reset_simulation`; the sim answers with a scan stamped 0.
+    fn reset(&mut self) -> Result<(), RosError> {
+        self.reset
+            .req(&rosrust_msg::std_srvs::EmptyReq {})
+            .map_err(|e| RosError::ros("call", "gazebo/reset_simulation", e))?
+            .map_err(|e| RosError::ros("call", "gazebo/reset_simulation", e))?;
+        self.last_stamp_ns = -1;
+        let (stamp, _) = self.next_scan()?;
+        if stamp != 0 {
+            return Err(RosError::ros("reset", "the sim", format!("first scan after the reset is stamped {stamp} ns")));
+        }
+        Ok(())
+    }
+
+    fn run(&mut self, n: usize, (linear, angular): (f64, f64)) -> Result<Timings, RosError> {
         let mut trips = Vec::with_capacity(n);
         let start = Instant::now();
         for _ in 0..n {
             let t0 = Instant::now();
             let mut cmd = Twist::default();
-            cmd.linear.x = speed;
+            cmd.linear.x = linear;
+            cmd.angular.z = angular;
             self.publisher
                 .send(cmd)
                 .map_err(|e| RosError::ros("publish on", "cmd_vel", e))?;
@@ -441,8 +490,8 @@ impl LockstepClient {
         let total = start.elapsed();
         // Odometry of the last step was published before its scan; collect it.
         while let Ok(h) = self.heard.recv_timeout(Duration::from_millis(50)) {
-            if let Heard::Odom { x } = h {
-                self.last_x = x;
+            if let Heard::Odom { x, y } = h {
+                self.last_xy = [x, y];
             }
         }
         Ok(Timings::new(trips, total))
@@ -498,21 +547,20 @@ mod tests {
     }
 
     #[test]
-    fn ratio_uses_the_best_rounds() {
-        let t = |ms: u64| {
-            Timings::new(
-                vec![Duration::from_micros(1); 10],
-                Duration::from_millis(ms),
-            )
-        };
+    fn ratios_pool_the_rounds() {
+        let t = |ms: u64| Timings::new(vec![Duration::from_micros(1); 10], Duration::from_millis(ms));
         let r = BenchReport {
-            ping_pong: vec![t(2), t(1)],
-            lockstep: vec![t(4), t(2)],
+            ping_pong: vec![t(2), t(1), t(1)],
+            lockstep: vec![t(4), t(2), t(4)],
             scan_samples: 360,
             period: 0.2,
             stamp_errors: 0,
-            final_x: 0.0,
+            final_xy: [0.0; 2],
         };
-        assert!((r.ratio().unwrap() - 0.5).abs() < 1e-12);
+        // 30 trips in 4 ms against 30 trips in 10 ms.
+        assert!((r.ratio().unwrap() - 0.4).abs() < 1e-12);
+        // Per round: 0.5, 0.5, 0.25.
+        assert!((r.median_round_ratio().unwrap() - 0.5).abs() < 1e-12);
+        assert!((BenchReport::best(&r.lockstep).unwrap().rate() - 5000.0).abs() < 1e-6);
     }
 }

@@ -69,12 +69,25 @@ impl<T: Message> Outlet<T> {
         self.latched || self.publisher.subscriber_count() > 0
     }
 
+    /// Like [`wanted`](Self::wanted), but a subscriber named `me` (this
+    /// node's own name) does not count. rosrust subscribes every node with
+    /// `/use_sim_time` to `/clock`, the simulator included, and the
+    /// simulator does not need its own clock back.
+    pub fn wanted_by_others(&self, me: &str) -> bool {
+        self.latched || self.publisher.subscriber_names().iter().any(|n| n != me)
+    }
+
     /// Builds (with the next sequence number) and sends a message if
     /// [`wanted`](Self::wanted); returns whether it was sent.
     pub fn publish_with(&mut self, build: impl FnOnce(u32) -> T) -> Result<bool, RosError> {
         if !self.wanted() {
             return Ok(false);
         }
+        self.send(build)
+    }
+
+    /// Builds and sends unconditionally (the caller decided it is wanted).
+    pub fn send(&mut self, build: impl FnOnce(u32) -> T) -> Result<bool, RosError> {
         let msg = build(self.seq);
         self.seq = self.seq.wrapping_add(1);
         self.publisher

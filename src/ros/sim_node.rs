@@ -106,6 +106,8 @@ pub struct SimNode {
     odom_frame: String,
     base_frame: String,
     publish_odom_tf: bool,
+    /// This node's resolved name (its caller id).
+    node_name: String,
     out: Outlets,
     trajectory: Trajectory,
     paused: bool,
@@ -244,6 +246,7 @@ impl SimNode {
             odom_frame: dd.odometry_frame.clone(),
             base_frame: dd.robot_base_frame.clone(),
             publish_odom_tf: dd.publish_odom_tf,
+            node_name: rosrust::name(),
             sim,
             mode,
             robot_name,
@@ -483,7 +486,11 @@ impl SimNode {
     }
 
     fn publish_clock(&mut self, stamp: rosrust::Time) -> Result<(), RosError> {
-        self.out.clock.publish_with(|_| Clock { clock: stamp })?;
+        // With /use_sim_time, rosrust subscribes this node to its own clock;
+        // a step then costs two more thread wake-ups for nothing.
+        if self.out.clock.wanted_by_others(&self.node_name) {
+            self.out.clock.send(|_| Clock { clock: stamp })?;
+        }
         Ok(())
     }
 
