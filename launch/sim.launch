@@ -12,7 +12,9 @@
   <arg name="real_time_factor" default="1.0"
        doc="Simulated seconds per wall second in realtime mode."/>
   <arg name="rviz" default="false"
-       doc="Start rviz with rviz/pro_dueling.rviz."/>
+       doc="Start rviz."/>
+  <arg name="rviz_config" default="$(find pro_dueling)/rviz/pro_dueling.rviz"
+       doc="rviz configuration used when rviz:=true."/>
   <arg name="ns" default="/"
        doc="Namespace of this simulator instance (e.g. env0): topics, /gazebo services, tf and the clock of the instance all move under it, so several run side by side on one master."/>
   <arg name="seed" default="0"
@@ -20,6 +22,8 @@
   <arg name="x" default="0.0" doc="Spawn x of the robot in the world, m."/>
   <arg name="y" default="0.0" doc="Spawn y of the robot in the world, m."/>
   <arg name="yaw" default="0.0" doc="Spawn heading of the robot, rad."/>
+  <arg name="goal" default=""
+       doc="Goal to draw as a grey box, as &quot;[x, y]&quot; in m (empty: none, or a spawned model named goal)."/>
   <arg name="config" default="$(find pro_dueling)/config/sim.yaml"
        doc="YAML file with the other sim_node parameters (see src/ros/params.rs)."/>
 
@@ -49,9 +53,10 @@
       <param name="y" value="$(arg y)"/>
       <param name="yaw" value="$(arg yaw)"/>
       <param name="package_root" value="$(find pro_dueling)"/>
+      <rosparam if="$(eval arg('goal') != '')" param="goal" subst_value="true">$(arg goal)</rosparam>
     </node>
 
     <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
-          args="-d $(find pro_dueling)/rviz/pro_dueling.rviz"/>
+          args="-d $(arg rviz_config)"/>
   </group>
 </launch>

@@ -140,8 +140,8 @@ impl SimNodeParams {
                 })
             }
         };
-        let params: Self = serde_json::from_value(value).map_err(|e| RosError::Param {
-            name: "~".into(),
+        let params: Self = serde_json::from_value(value.clone()).map_err(|e| RosError::Param {
+            name: culprit(&value).unwrap_or_else(|| "~".into()),
             reason: e.to_string(),
         })?;
         params.validate()?;
@@ -244,6 +244,18 @@ impl SimNodeParams {
     }
 }
 
+/// The first parameter that fails to deserialise on its own (serde's
+/// messages do not say which field an unknown enum variant belongs to).
+fn culprit(value: &serde_json::Value) -> Option<String> {
+    let map = value.as_object()?;
+    map.iter()
+        .find(|(k, v)| {
+            let one = serde_json::json!({ k.as_str(): v });
+            serde_json::from_value::<SimNodeParams>(one).is_err()
+        })
+        .map(|(k, _)| format!("~{k}"))
+}
+
 fn known_keys() -> Vec<String> {
     let mut keys = match serde_json::to_value(SimNodeParams::default()) {
         Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
@@ -315,8 +327,9 @@ mod tests {
 
     #[test]
     fn bad_values_name_the_parameter() {
-        let err = SimNodeParams::from_value(json!({"mode": "slow"})).unwrap_err();
+        let err = SimNodeParams::from_value(json!({"x": 1.0, "mode": "slow"})).unwrap_err();
         assert!(err.to_string().contains("slow"), "{err}");
+        assert!(err.to_string().starts_with("parameter ~mode:"), "{err}");
         let err = SimNodeParams::from_value(json!({"real_time_factor": 0})).unwrap_err();
         assert!(err.to_string().contains("~real_time_factor"), "{err}");
         let err = SimNodeParams::from_value(json!({"control_period": -0.2})).unwrap_err();
