@@ -24,7 +24,7 @@ agent:
   batch_size: 128              # Table II "number of learning experiences per round"
   learning_starts: 128         # learn once the buffer holds one batch
   learn_every: 1               # one learning step per control step
-  target_update_every: 200     # learning steps between target-network copies
+  target_update_every: 1000    # learning steps between target-network copies
   double_dqn: false            # the paper has none
   replay:
     capacity: 10000            # Table II

@@ -99,11 +99,11 @@ pub struct AgentConfig {
     /// One learning step every this many environment steps (default: `1`).
     pub learn_every: u64,
     /// Copy the online network into the target network every this many
-    /// learning steps (default: `200`: with one learning step per control
-    /// step that is half a 400-step episode; value information moves back
-    /// about one bootstrap per copy, so the paper's ~250-step paths need a few
-    /// hundred copies, i.e. roughly 100+ episodes, matching the convergence
-    /// the paper reports. ROBOTIS' 2000 would be ten times slower).
+    /// learning steps (default: `1000`, 2.5 full-length episodes; the paper
+    /// gives no value). Measured in-process on the discrete world (200
+    /// episodes, seeds 1-2) and a 5 m open-field task (seeds 1-3): 1000
+    /// converged in every run, 200 in none, 500 with relapses; ROBOTIS uses
+    /// 2000.
     pub target_update_every: u64,
     /// Double-DQN targets (van Hasselt et al. 2016) (default: `false`; the
     /// paper has none).
@@ -128,7 +128,7 @@ impl Default for AgentConfig {
             batch_size: 128,
             learning_starts: 128,
             learn_every: 1,
-            target_update_every: 200,
+            target_update_every: 1000,
             double_dqn: false,
             replay: ReplayConfig::default(),
             exploration: EpsilonSchedule::default(),

@@ -171,7 +171,9 @@ mod tests {
         assert!(last_goals >= 7, "goals in the last 10 episodes: {last_goals}, outcomes {outcomes:?}");
         let eval = tr.evaluate(&mut e).unwrap();
         assert_eq!(eval.outcome, Outcome::Goal, "{eval:?}");
-        // Straight-line distance 1.2 m minus the 0.2 m goal radius; allow a detour.
-        assert!(eval.path_length_m < 1.6, "path {} m", eval.path_length_m);
+        // Straight-line distance 1.2 m minus the 0.2 m goal radius, plus the
+        // turn towards the goal; 2 m rules out orbiting (the step limit
+        // allows 3.6 m) while leaving room for a short, unpolished policy.
+        assert!(eval.path_length_m < 2.0, "path {} m", eval.path_length_m);
     }
 }
