@@ -36,24 +36,52 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Runs `f` `n` times; returns (median of 5 repetitions in µs per call,
-/// allocations per call).
-fn time(n: usize, mut f: impl FnMut()) -> (f64, f64) {
+/// Nanoseconds this thread has spent on a CPU (first field of
+/// `/proc/thread-self/schedstat`), so that other processes competing for the
+/// cores do not inflate the numbers; `None` where the file is missing.
+fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// Per-call cost of `f`: median over 5 repetitions of `n` calls.
+struct Timing {
+    wall_us: f64,
+    cpu_us: Option<f64>,
+    allocs: f64,
+}
+
+fn time(n: usize, mut f: impl FnMut()) -> Timing {
     for _ in 0..n / 10 + 1 {
         f();
     }
-    let mut reps = Vec::new();
+    let mut wall = Vec::new();
+    let mut cpu = Vec::new();
     let a0 = ALLOCS.load(Ordering::Relaxed);
     for _ in 0..5 {
+        let c0 = thread_cpu_ns();
         let t = Instant::now();
         for _ in 0..n {
             f();
         }
-        reps.push(t.elapsed().as_secs_f64() * 1e6 / n as f64);
+        wall.push(t.elapsed().as_secs_f64() * 1e6 / n as f64);
+        if let (Some(c0), Some(c1)) = (c0, thread_cpu_ns()) {
+            cpu.push((c1 - c0) as f64 / 1e3 / n as f64);
+        }
     }
     let allocs = (ALLOCS.load(Ordering::Relaxed) - a0) as f64 / (5 * n) as f64;
-    reps.sort_by(f64::total_cmp);
-    (reps[2], allocs)
+    wall.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
+    Timing {
+        wall_us: wall[2],
+        cpu_us: (cpu.len() == 5).then(|| cpu[2]),
+        allocs,
+    }
+}
+
+fn row(name: &str, t: &Timing) {
+    let cpu = t.cpu_us.map_or("n/a".to_string(), |c| format!("{c:.2}"));
+    println!("{name:<46} {:>11.2} {:>11} {:>10.2}", t.wall_us, cpu, t.allocs);
 }
 
 fn filled_agent(algorithm: Algorithm, rng: &mut ChaCha8Rng) -> anyhow::Result<Agent> {
@@ -81,11 +109,11 @@ fn run() -> anyhow::Result<()> {
     let scale = if quick { 10 } else { 1 };
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     println!("bench_rl: network 14-128-64-heads, batch 128, replay 10000 (full), one thread");
-    println!("{:<48} {:>10} {:>14}", "operation", "µs/op", "allocs/op");
+    println!("{:<46} {:>11} {:>11} {:>10}", "operation", "wall µs/op", "CPU µs/op", "allocs/op");
     for alg in [Algorithm::ProDueling, Algorithm::Dqn] {
         let mut agent = filled_agent(alg, &mut rng)?;
         let mut err = None;
-        let (us, al) = time(2000 / scale, || {
+        let t = time(2000 / scale, || {
             if let Err(e) = agent.learn() {
                 err = Some(e);
             }
@@ -93,23 +121,23 @@ fn run() -> anyhow::Result<()> {
         if let Some(e) = err {
             return Err(e.into());
         }
-        println!("{:<48} {:>10.1} {:>14.2}", format!("train step ({})", alg.as_str()), us, al);
+        row(&format!("train step ({})", alg.as_str()), &t);
     }
     let mut agent = filled_agent(Algorithm::ProDueling, &mut rng)?;
     let states: Vec<[f32; 14]> = (0..256)
         .map(|_| std::array::from_fn(|_| rng.gen_range(0.0..1.0)))
         .collect();
     let mut k = 0;
-    let (us, al) = time(200_000 / scale, || {
+    let t = time(200_000 / scale, || {
         k = (k + 1) % states.len();
         black_box(agent.greedy(&states[k]).ok());
     });
-    println!("{:<48} {:>10.2} {:>14.2}", "action selection, greedy (one state)", us, al);
-    let (us, al) = time(200_000 / scale, || {
+    row("action selection, greedy (one state)", &t);
+    let t = time(200_000 / scale, || {
         k = (k + 1) % states.len();
         black_box(agent.act(&states[k]).ok());
     });
-    println!("{:<48} {:>10.2} {:>14.2}", "action selection, epsilon-greedy (one state)", us, al);
+    row("action selection, epsilon-greedy, eps 0.05", &t);
 
     let mut per = PrioritizedReplay::new(10_000, 14, 0.6, 1e-6, None)?;
     for i in 0..10_000 {
@@ -119,7 +147,7 @@ fn run() -> anyhow::Result<()> {
     let td: Vec<f32> = (0..128).map(|_| rng.gen_range(0.0..5.0)).collect();
     let mut idx = vec![0usize; 128];
     let mut err = None;
-    let (us, al) = time(20_000 / scale, || {
+    let t = time(20_000 / scale, || {
         per.sample(0.4, &mut rng, &mut batch);
         idx.copy_from_slice(&batch.indices);
         if let Err(e) = per.update(&idx, &td) {
@@ -129,8 +157,9 @@ fn run() -> anyhow::Result<()> {
     if let Some(e) = err {
         return Err(e.into());
     }
-    println!("{:<48} {:>10.1} {:>14.2}", "PER sample + priority update, batch 128", us, al);
-    println!("(allocs/op of a train step: matrixmultiply allocates its packing buffer inside every sgemm call; the learner itself allocates nothing)");
+    row("PER sample + priority update, batch 128", &t);
+    println!("goals: train step <= 500 µs, action selection <= 10 µs (CPU time on one core)");
+    println!("allocs/op of a train step: matrixmultiply allocates its packing buffer inside each of the 11 sgemm calls; the learner itself allocates nothing");
     Ok(())
 }
 
