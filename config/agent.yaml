@@ -24,7 +24,7 @@ agent:
   batch_size: 128              # Table II "number of learning experiences per round"
   learning_starts: 128         # learn once the buffer holds one batch
   learn_every: 1               # one learning step per control step
-  target_update_every: 200     # learning steps between target-network copies
+  target_update_every: 1000    # learning steps between target-network copies
   double_dqn: false            # the paper has none
   replay:
     capacity: 10000            # Table II
@@ -55,6 +55,7 @@ reward:
   goal_distance: 0.2           # c_d, metres
   collision_distance: 0.18     # c_o, metres from the laser at the robot centre
   use_contact: true            # a simulator contact also ends the episode as a collision
+  scale: 0.005                 # rewards x this before learning (Q in units of ~1); records keep the units above
 
 actions:                       # Table I
   linear_speed: 0.15           # m/s, constant
