@@ -9,6 +9,7 @@
 //! pd_train_sim train --out DIR [--task mixed1] [--episodes N] [--seed S]
 //!                    [--algorithm pro_dueling|dqn|dueling|per] [--config config/agent.yaml]
 //!                    [--random-tasks discrete,u_shape,mixed1,mixed2,empty]   (task or world names)
+//!                    [--validate-every N [--validate-tasks 30]]
 //! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--world NAME] [--start X,Y,YAW] [--goal X,Y]
 //!                    [--spawn-after N] [--max-steps N] [--seed S]
 //! ```
@@ -16,6 +17,16 @@
 //! `--random-tasks` trains on a new random start and goal every episode,
 //! each in one of the named tasks' worlds chosen at random (see
 //! [`RandomTasks`]): a model for driving anywhere rather than one route.
+//!
+//! `--validate-every N` (with `--random-tasks`) runs the greedy policy every
+//! N episodes on a fixed set of random tasks drawn from another seed and
+//! keeps the network that reached the most goals (fewest steps on a tie) as
+//! `model.safetensors`, the last one as `model_last.safetensors`: DQN's
+//! greedy policy swings from one evaluation to the next, and the last
+//! network is often not the best.
+//!
+//! `validate --model M --random-tasks ... [--seed S]` drives a model through
+//! the same validation tasks with `navigate_node`'s `Navigator`.
 //!
 //! `train` writes `DIR/config.yaml`, `DIR/episodes.csv`, `DIR/model.safetensors`,
 //! `DIR/eval_path.csv` (the greedy path after training) and prints one line per
@@ -33,6 +44,10 @@ use pro_dueling::ros::navigate::{load_policy, NavStep, Navigator, NavigatorConfi
 use pro_dueling::sim::{SimConfig, Simulator};
 use std::collections::HashMap;
 use std::path::PathBuf;
+
+/// Mixed into the seed of the validation tasks, so they differ from the
+/// training tasks of the same seed.
+const VALIDATION_SEED: u64 = 0x005E_ED0F_7E57;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -88,6 +103,9 @@ struct Arena {
     bounds: [f64; 4],
 }
 
+/// One drawn task: arena index, start pose, goal.
+type Drawn = (usize, Pose2, [f64; 2]);
+
 /// Random tasks: every episode a world, a start and a goal drawn from a
 /// seeded RNG, with at least `clearance` m free around both (checked with
 /// the laser looking both ways) and `distance` m apart.
@@ -105,9 +123,49 @@ struct RandomTasks {
     shift: [f64; 2],
     clearance: f32,
     distance: (f64, f64),
+    /// Replay these tasks (arena, start, goal) in turn instead of drawing
+    /// new ones, from index `.1` (the validation set).
+    fixed: Option<(Vec<Drawn>, usize)>,
 }
 
 impl RandomTasks {
+    fn new(arenas: Vec<Arena>, seed: u64) -> Self {
+        Self {
+            arenas,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            current: 0,
+            shift: [0.0, 0.0],
+            clearance: 0.4,
+            distance: (1.0, 7.0),
+            fixed: None,
+        }
+    }
+
+    /// A new world, start and goal.
+    fn draw(&mut self) -> Result<Drawn, EnvError> {
+        loop {
+            self.current = self.rng.gen_range(0..self.arenas.len());
+            let Some(s) = self.sample_point(None)? else { continue };
+            let Some(g) = self.sample_point(Some(s))? else { continue };
+            let yaw = self.rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+            return Ok((self.current, Pose2::new(s[0], s[1], yaw), g));
+        }
+    }
+
+    /// Draws `n` tasks once and replays them from then on.
+    fn freeze(&mut self, n: usize) -> Result<(), EnvError> {
+        let tasks = (0..n).map(|_| self.draw()).collect::<Result<Vec<_>, _>>()?;
+        self.fixed = Some((tasks, 0));
+        Ok(())
+    }
+
+    /// Replays the frozen tasks from the first.
+    fn rewind(&mut self) {
+        if let Some((_, i)) = &mut self.fixed {
+            *i = 0;
+        }
+    }
+
     fn shifted(&self, obs: Observation) -> Observation {
         let pose = Pose2::new(obs.pose.x + self.shift[0], obs.pose.y + self.shift[1], obs.pose.yaw);
         Observation { pose, ..obs }
@@ -155,15 +213,18 @@ impl RandomTasks {
 
 impl RobotEnv for RandomTasks {
     fn reset(&mut self, _start: Pose2, goal: [f64; 2]) -> Result<Observation, EnvError> {
-        loop {
-            self.current = self.rng.gen_range(0..self.arenas.len());
-            let Some(s) = self.sample_point(None)? else { continue };
-            let Some(g) = self.sample_point(Some(s))? else { continue };
-            let yaw = self.rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
-            self.shift = [goal[0] - g[0], goal[1] - g[1]];
-            let obs = self.arenas[self.current].env.reset(Pose2::new(s[0], s[1], yaw), g)?;
-            return Ok(self.shifted(obs));
-        }
+        let (arena, start, g) = match &mut self.fixed {
+            Some((tasks, i)) if !tasks.is_empty() => {
+                let t = tasks[*i % tasks.len()];
+                *i += 1;
+                t
+            }
+            _ => self.draw()?,
+        };
+        self.current = arena;
+        self.shift = [goal[0] - g[0], goal[1] - g[1]];
+        let obs = self.arenas[arena].env.reset(start, g)?;
+        Ok(self.shifted(obs))
     }
 
     fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), EnvError> {
@@ -210,31 +271,38 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     let cfg = cfg.resolved();
     let episodes: u32 = parse(o, "episodes", spec.episodes.max(1))?;
     let t = Task { start: spec.start_pose(), goal: spec.goal, max_steps: cfg.trainer.max_steps };
-    let mut env: Box<dyn RobotEnv> = match o.get("random-tasks") {
+    let validate_every: u32 = parse(o, "validate-every", 0)?;
+    let validate_tasks: usize = parse(o, "validate-tasks", 30)?;
+    let arenas = |seed: u64| -> Result<Option<Vec<Arena>>> {
+        match o.get("random-tasks") {
+            None => Ok(None),
+            Some(list) => list.split(',').map(|n| arena(n.trim(), seed)).collect::<Result<Vec<_>>>().map(Some),
+        }
+    };
+    let mut env: Box<dyn RobotEnv> = match arenas(seed)? {
         None => Box::new(SimEnv::new(simulator(&spec, seed)?, SimEnvConfig::default())?),
-        Some(list) => {
-            let arenas = list.split(',').map(|n| arena(n.trim(), seed)).collect::<Result<Vec<_>>>()?;
+        Some(arenas) => {
             for a in &arenas {
                 println!("random tasks in {}: x {:.2}..{:.2}, y {:.2}..{:.2}", a.name, a.bounds[0], a.bounds[1], a.bounds[2], a.bounds[3]);
             }
-            Box::new(RandomTasks {
-                arenas,
-                rng: ChaCha8Rng::seed_from_u64(seed),
-                current: 0,
-                shift: [0.0, 0.0],
-                clearance: 0.4,
-                distance: (1.0, 7.0),
-            })
+            Box::new(RandomTasks::new(arenas, seed))
+        }
+    };
+    // A fixed set of random tasks, drawn from another seed than training's.
+    let mut validation = match (validate_every, arenas(seed ^ VALIDATION_SEED)?) {
+        (0, _) => None,
+        (_, None) => bail!("--validate-every needs --random-tasks"),
+        (_, Some(a)) => {
+            let mut v = RandomTasks::new(a, seed ^ VALIDATION_SEED);
+            v.freeze(validate_tasks)?;
+            Some(v)
         }
     };
     let mut trainer = Trainer::new(cfg.clone(), t)?;
     let mut run = RunDir::create(&out, &cfg)?;
     let t0 = std::time::Instant::now();
     let mut steps = 0u64;
-    trainer.run(
-        &mut *env,
-        episodes,
-        &mut |r| {
+    let mut on_episode = |r: &pro_dueling::rl::EpisodeRecord| {
             steps += u64::from(r.steps);
             println!(
                 "episode {:4} steps {:3} return {:8.1} {:9} epsilon {:.3} {:.0} steps/s",
@@ -248,11 +316,42 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
             run.append_episode(r.into())
                 .map(|_| ())
                 .map_err(|e| pro_dueling::rl::RlError::Callback { episode: r.episode, message: e.to_string() })
-        },
-        None,
-    )?;
+    };
+    let model_path = out.join("model.safetensors");
+    // Best validation so far: (goals, -mean steps of the goals), episode.
+    let mut best: Option<((usize, f64), u32)> = None;
+    let chunk = if validate_every == 0 { episodes } else { validate_every };
+    let mut target = 0;
+    while target < episodes {
+        target = (target + chunk).min(episodes);
+        trainer.run(&mut *env, target, &mut on_episode, None)?;
+        let Some(v) = validation.as_mut() else { continue };
+        v.rewind();
+        let (mut goals, mut goal_steps) = (0usize, 0u64);
+        for _ in 0..validate_tasks {
+            let e = trainer.evaluate(v)?;
+            if e.outcome == pro_dueling::rl::Outcome::Goal {
+                goals += 1;
+                goal_steps += u64::from(e.steps);
+            }
+        }
+        let mean = if goals > 0 { goal_steps as f64 / goals as f64 } else { f64::INFINITY };
+        let score = (goals, -mean);
+        let better = best.map_or(true, |(b, _)| score.0 > b.0 || (score.0 == b.0 && score.1 > b.1));
+        println!("validation after {target} episodes: {goals}/{validate_tasks} goals, mean {mean:.0} steps{}", if better { " (best so far: saved)" } else { "" });
+        if better {
+            best = Some((score, target));
+            trainer.save_model(&model_path)?;
+        }
+    }
     let wall = t0.elapsed().as_secs_f64();
-    trainer.save_model(&out.join("model.safetensors"))?;
+    match best {
+        Some((_, at)) => {
+            trainer.save_model(&out.join("model_last.safetensors"))?;
+            println!("model.safetensors is the network after {at} episodes (best validation); model_last.safetensors after {episodes}");
+        }
+        None => trainer.save_model(&model_path)?,
+    }
     // The greedy path on the named task (not a random one).
     let mut task_env = SimEnv::new(simulator(&spec, seed)?, SimEnvConfig::default())?;
     let eval = trainer.evaluate(&mut task_env)?;
@@ -339,11 +438,44 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
     Ok(())
 }
 
+/// Drives the model greedily through the validation tasks of `--seed`
+/// (what `train --validate-every` scores) and prints one letter per task.
+fn validate(o: &HashMap<String, String>) -> Result<()> {
+    let model = o.get("model").ok_or_else(|| anyhow!("validate needs --model FILE_OR_RUN_DIR"))?;
+    let list = o.get("random-tasks").ok_or_else(|| anyhow!("validate needs --random-tasks"))?;
+    let seed: u64 = parse(o, "seed", 1)?;
+    let n: usize = parse(o, "validate-tasks", 30)?;
+    let max_steps: u32 = parse(o, "max-steps", 400)?;
+    let arenas = list.split(',').map(|a| arena(a.trim(), seed ^ VALIDATION_SEED)).collect::<Result<Vec<_>>>()?;
+    let mut env = RandomTasks::new(arenas, seed ^ VALIDATION_SEED);
+    env.freeze(n)?;
+    let (policy, _) = load_policy(model, &root())?;
+    let tolerance = policy.config().reward.goal_distance;
+    let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps });
+    let (mut letters, mut goals) = (String::new(), 0);
+    for _ in 0..n {
+        let mut obs = without_contacts(env.reset(Pose2::default(), [0.0, 0.0])?);
+        nav.set_goal([0.0, 0.0]);
+        let r = loop {
+            match nav.on_observation(&obs)? {
+                Some(NavStep::Drive { linear, angular, .. }) => obs = without_contacts(env.step(linear, angular)?),
+                Some(NavStep::Finished(r)) => break r,
+                None => bail!("navigator idle during a run"),
+            }
+        };
+        goals += usize::from(r.outcome == pro_dueling::ros::navigate::NavOutcome::Goal);
+        letters.push(r.outcome.as_str().chars().next().unwrap_or('?').to_ascii_uppercase());
+    }
+    println!("{goals}/{n} goals: {letters}");
+    Ok(())
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("train") => options(&args[1..]).and_then(|o| train(&o)),
         Some("drive") => options(&args[1..]).and_then(|o| drive(&o)),
+        Some("validate") => options(&args[1..]).and_then(|o| validate(&o)),
         _ => Err(anyhow!("usage: pd_train_sim train --out DIR [...] | drive --model PATH [...] (see the source header)")),
     };
     if let Err(e) = result {

@@ -390,7 +390,7 @@ impl NavigateNode {
             self.report(previous)?;
         }
         self.run_started = Instant::now();
-        rosrust::ros_info!("navigate_node: goal ({:.2}, {:.2}) {}", goal[0], goal[1], self.frame_note());
+        rosrust::ros_info!("navigate_node: goal ({:.2}, {:.2}) in frame {}", goal[0], goal[1], self.odom_frame);
         // A command is outstanding while a run was in progress: its scan
         // will start the new run. Otherwise start from the kept observation.
         if !was_running {
@@ -399,10 +399,6 @@ impl NavigateNode {
             }
         }
         Ok(())
-    }
-
-    fn frame_note(&self) -> String {
-        format!("in frame {}", self.odom_frame)
     }
 
     fn on_observation(&mut self, obs: Observation) -> Result<(), RosError> {

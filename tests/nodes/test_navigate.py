@@ -6,7 +6,7 @@ tests/navigate_corridor.test: the corridor with temporary obstacles). Checks
 the published result (outcome, steps, metres), that the latched
 nav_msgs/Path holds the driven path (one pose per observation, ending at the
 goal, the same length as the result says), that the robot stopped (in
-lockstep: at most the one zero twist after the result, then no more steps),
+lockstep: the one step of the final zero twist, then no more),
 with `~send_goal` that goals come from move_base_simple/goal as rviz sends
 them (and one in a foreign frame is refused), and, when asked, that the task's obstacles were spawned and are in the
 simulator. Private parameters say what to expect.
@@ -50,9 +50,11 @@ class Navigate(unittest.TestCase):
         r = cls.result
         print("navigate: %s after %d steps, %.3f m (straight line %.3f m)" % (
             r["outcome"], r["steps"], r["path_length_m"], r["straight_line_m"]))
-        # What follows the result: in lockstep, the zero twist's one step.
-        cls.scans_at_result = cls.scans.count()
+        # Let messages still in flight on other connections arrive, then
+        # watch for more: in lockstep nothing may follow the zero twist's step.
         time.sleep(1.5)
+        cls.scans_settled = cls.scans.count()
+        time.sleep(1.0)
 
     @classmethod
     def send_goals(cls):
@@ -72,7 +74,7 @@ class Navigate(unittest.TestCase):
         pub.publish(goal)
         time.sleep(1.5)
         # Lockstep: any command would have produced a scan.
-        cls.refused_goal_moved = cls.scans.count() - before
+        cls.refused_goal_moved = cls.scans.count() - before if rospy.get_param("~lockstep", True) else 0
         goal.header.frame_id = "odom"
         pub.publish(goal)
 
@@ -114,14 +116,23 @@ class Navigate(unittest.TestCase):
         self.assertTrue(all(b > a for a, b in zip(stamps, stamps[1:])), "pose stamps must grow")
 
     def test_robot_stopped(self):
-        self.assertLessEqual(self.scans.count() - self.scans_at_result, 1, "the simulator kept stepping after the result")
+        odom = self.odoms.last()
+        self.assertIsNotNone(odom)
+        if not rospy.get_param("~lockstep", True):
+            # Realtime: 1.5 s after the stop the wheels are at rest.
+            self.assertLess(abs(odom.twist.twist.linear.x), 1e-3, "the robot still moves")
+            return
+        self.assertEqual(self.scans.count(), self.scans_settled, "the simulator kept stepping after the result")
+        # The last scan is the one the final zero twist produced: one 0.2 s
+        # period after the path's last pose.
+        last_pose_t = self.final_path().poses[-1].header.stamp.to_sec()
+        last_scan_t = self.scans.last().header.stamp.to_sec()
+        self.assertAlmostEqual(last_scan_t, last_pose_t + 0.2, places=6)
         # Every drive command is 0.15 m/s. The wheels brake at 1 m/s^2 (the
         # URDF's wheelAcceleration), so after the final zero twist's one
         # period a wheel that turned at up to 0.27 m/s keeps at most 0.07 m/s:
         # at most 0.035 m/s for the base (and in lockstep time then stands
         # still). A robot still driving would report 0.15 m/s.
-        odom = self.odoms.last()
-        self.assertIsNotNone(odom)
         self.assertLess(abs(odom.twist.twist.linear.x), 0.075, "the last command did not stop the robot")
 
     def test_obstacles_spawned(self):
