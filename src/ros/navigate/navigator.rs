@@ -366,6 +366,60 @@ mod tests {
         assert_eq!(nav.steps(), 0);
     }
 
+    /// The model shipped in `models/trained/` in the package's own worlds,
+    /// robot and tasks, without ROS: what `navigate.launch` does by default.
+    fn shipped(world: &str, start: Pose2, obstacles: &[crate::model::ObstacleSpec], goal: [f64; 2]) -> NavResult {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let search = crate::model::ModelSearchPath::from_env(root);
+        let robot = crate::model::load_robot_with(&root.join("urdf/pro_dueling_burger.urdf"), &search).unwrap();
+        let world = crate::model::load_world(&crate::ros::params::resolve_world(world, root), &search).unwrap();
+        let cfg = SimConfig { spawn: start, ..SimConfig::default() };
+        let mut sim = Simulator::new(&robot, &world, cfg).unwrap();
+        let (policy, _) = super::super::load_policy("models/trained/pro_dueling_random_tasks", root).unwrap();
+        let tolerance = policy.config().reward.goal_distance;
+        let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps: 1000 });
+        nav.set_goal(goal);
+        for _ in 0..1001 {
+            if nav.steps() == 10 {
+                for o in obstacles {
+                    if sim.model(&o.name).is_none() {
+                        sim.add_model(&o.to_world_model()).unwrap();
+                    }
+                }
+            }
+            match nav.on_observation(&observe(&mut sim)).unwrap() {
+                Some(NavStep::Drive { linear, angular, .. }) => {
+                    sim.set_command(linear, angular);
+                    sim.step(0.2);
+                }
+                Some(NavStep::Finished(r)) => return r,
+                None => unreachable!("running"),
+            }
+        }
+        panic!("no end after 1000 steps");
+    }
+
+    #[test]
+    fn the_shipped_model_drives_to_goals_in_the_open() {
+        for goal in [[2.0, 1.0], [-2.0, 1.5], [3.0, -3.0]] {
+            let r = shipped("empty", Pose2::default(), &[], goal);
+            assert_eq!(r.outcome, NavOutcome::Goal, "to {goal:?}: {r:?}");
+            assert!(r.path_length_m < 1.6 * r.straight_line_m, "to {goal:?}: {} m", r.path_length_m);
+        }
+    }
+
+    #[test]
+    fn the_shipped_model_passes_the_corridor_with_its_temporary_obstacles() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let tasks = crate::model::load_tasks(&root.join("config/tasks.yaml")).unwrap();
+        let t = crate::model::find_task(&tasks, "corridor").unwrap();
+        assert_eq!(t.obstacles.len(), 2);
+        let r = shipped("corridor", t.start_pose(), &t.obstacles, t.goal);
+        assert_eq!(r.outcome, NavOutcome::Goal, "{r:?}");
+        // The straight line (7.5 m) is blocked by both obstacles.
+        assert!(r.path_length_m > 7.5 && r.path_length_m < 10.0, "{} m", r.path_length_m);
+    }
+
     #[test]
     fn outcomes_have_their_names() {
         let names: Vec<&str> = [NavOutcome::Goal, NavOutcome::Collision, NavOutcome::Timeout, NavOutcome::Preempted]
