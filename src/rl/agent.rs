@@ -139,7 +139,7 @@ impl Default for AgentConfig {
 impl AgentConfig {
     /// Checks the values.
     pub fn validate(&self) -> Result<(), RlError> {
-        if self.hidden.iter().any(|&h| h == 0) {
+        if self.hidden.contains(&0) {
             return Err(RlError::config("agent.hidden", format!("{:?}", self.hidden), "widths must be > 0"));
         }
         if !(self.gamma.is_finite() && (0.0..=1.0).contains(&self.gamma)) {

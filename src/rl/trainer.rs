@@ -19,7 +19,8 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TrainerConfig {
-    /// Steps per episode before a timeout (default: `400`, Table II).
+    /// Steps per episode before a timeout (default: `400`, Table II). The
+    /// trainer uses [`Task::max_steps`]; build the task from this value.
     pub max_steps: u32,
     /// Write a checkpoint after every this many episodes (default: `1`, so a
     /// killed run loses no finished episode; a checkpoint with a full replay
@@ -391,8 +392,10 @@ mod tests {
         assert_eq!(a.rng, b.rng);
     }
 
-    /// Records without the wall-clock fields.
-    fn strip(r: &[EpisodeRecord]) -> Vec<(u32, u32, u64, Outcome, u64, Option<u64>, u64)> {
+    /// A record without its wall-clock fields, floats as bits.
+    type Stripped = (u32, u32, u64, Outcome, u64, Option<u64>, u64);
+
+    fn strip(r: &[EpisodeRecord]) -> Vec<Stripped> {
         r.iter()
             .map(|r| (r.episode, r.steps, r.total_reward.to_bits(), r.outcome, r.epsilon.to_bits(), r.mean_loss.map(f64::to_bits), r.learn_steps))
             .collect()

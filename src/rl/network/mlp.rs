@@ -518,9 +518,8 @@ mod tests {
             let mut q = [0.0f32; 5];
             for r in 0..m {
                 net.q_single(&x[r * 14..(r + 1) * 14], &mut s, &mut q);
-                for a in 0..5 {
-                    let b = ws.q[r * 5 + a];
-                    assert!((q[a] - b).abs() <= 1e-5 * (1.0 + b.abs()), "{head:?} row {r}");
+                for (qa, &b) in q.iter().zip(&ws.q[r * 5..(r + 1) * 5]) {
+                    assert!((qa - b).abs() <= 1e-5 * (1.0 + b.abs()), "{head:?} row {r}");
                 }
             }
         }

@@ -33,9 +33,11 @@ pub struct ReplayConfig {
     /// Added to |TD error| so no transition gets priority 0 (default: `1e-6`).
     pub epsilon: f64,
     /// Upper bound on |TD error| before it becomes a priority; `null` = none
-    /// (default: `null`; see the README: with rewards of +-200, a clip at 1 as
-    /// in Schaul et al.'s reward-clipped Atari setting would make nearly every
-    /// priority equal and PER uniform).
+    /// (default: `null`). Schaul et al. bound errors at 1 because their Atari
+    /// rewards are clipped to [-1, 1]; here rewards are scaled so terminal
+    /// rewards are about 1 (`reward.scale`), ordinary errors stay well below
+    /// 1 anyway, and the large ones (a collision or goal the network did not
+    /// expect) are exactly the transitions prioritized replay should favour.
     pub priority_clip: Option<f64>,
 }
 

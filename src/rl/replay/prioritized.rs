@@ -85,7 +85,7 @@ impl PrioritizedReplay {
     pub fn sample(&self, beta: f64, rng: &mut impl Rng, batch: &mut Batch) {
         let k = batch.size();
         let total = self.tree.total();
-        if self.store.is_empty() || !(total > 0.0) {
+        if self.store.is_empty() || total <= 0.0 {
             return;
         }
         let p_min = self.tree.min();

@@ -97,7 +97,8 @@ impl SumTree {
     /// enters subtrees with a positive sum, so a `u` at or beyond the total
     /// (rounding) lands on the last positive leaf. `None` when the total is 0.
     pub fn find(&self, u: f64) -> Option<usize> {
-        if !(self.total() > 0.0) {
+        // Leaves are validated finite and >= 0, so every sum is too.
+        if self.total() <= 0.0 {
             return None;
         }
         let mut u = if u.is_nan() { 0.0 } else { u.max(0.0) };
@@ -105,7 +106,7 @@ impl SumTree {
         while n < self.base {
             let left = self.sum[2 * n];
             let right = self.sum[2 * n + 1];
-            if u < left || !(right > 0.0) {
+            if u < left || right <= 0.0 {
                 n *= 2;
             } else {
                 u -= left;
