@@ -36,6 +36,8 @@ fn run() -> Result<()> {
         command: (0.15, 0.75),
         ping_only: None,
     };
+    let exe = std::env::current_exe().context("cannot find this binary")?;
+    let mut sim_node = exe.with_file_name("pd_sim_node");
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -49,16 +51,15 @@ fn run() -> Result<()> {
             "--world" => opts.world = value(&mut args, "--world")?,
             "--robot" => opts.robot = value(&mut args, "--robot")?,
             "--no-sim-time" => opts.sim_time = false,
+            "--sim-node" => sim_node = value(&mut args, "--sim-node")?,
             "--ping-only" => opts.ping_only = Some(value(&mut args, "--ping-only")?),
             "-h" | "--help" => {
-                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--ping-only SAMPLES]");
+                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--ping-only SAMPLES] [--sim-node FILE]");
                 return Ok(());
             }
             other => bail!("unknown argument {other:?} (try --help)"),
         }
     }
-    let exe = std::env::current_exe().context("cannot find this binary")?;
-    let sim_node = exe.with_file_name("pd_sim_node");
     let report = bench::run(&opts, &exe, &sim_node)?;
     print_report(&opts, &report);
     Ok(())
