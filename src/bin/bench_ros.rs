@@ -66,12 +66,26 @@ fn run() -> Result<()> {
 }
 
 fn line(name: &str, t: &Timings) {
+    let cpu = t
+        .cpu_us_per_trip()
+        .map(|(c, s)| format!("   CPU/trip: client {c:>5.1} us, server {s:>5.1} us"))
+        .unwrap_or_default();
     println!(
-        "  {name:<26} {:>8.0} round trips/s   p50 {:>6.0} us   p99 {:>6.0} us",
+        "  {name:<26} {:>8.0} round trips/s   p50 {:>6.0} us   p99 {:>6.0} us{cpu}",
         t.rate(),
         t.quantile_us(0.5),
         t.quantile_us(0.99)
     );
+}
+
+/// Mean CPU per trip over rounds: (client, server) in microseconds.
+fn mean_cpu(list: &[Timings]) -> Option<(f64, f64)> {
+    let v: Vec<(f64, f64)> = list.iter().filter_map(Timings::cpu_us_per_trip).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let n = v.len() as f64;
+    Some((v.iter().map(|x| x.0).sum::<f64>() / n, v.iter().map(|x| x.1).sum::<f64>() / n))
 }
 
 fn print_report(opts: &BenchOptions, r: &BenchReport) {
@@ -103,6 +117,12 @@ fn print_report(opts: &BenchOptions, r: &BenchReport) {
             BenchReport::total_rate(&r.lockstep),
             ratio,
             median
+        );
+    }
+    if let (Some(p), Some(l)) = (mean_cpu(&r.ping_pong), mean_cpu(&r.lockstep)) {
+        println!(
+            "CPU per round trip: ping-pong client {:.1} + echo {:.1} us; lockstep client {:.1} + sim node {:.1} us",
+            p.0, p.1, l.0, l.1
         );
     }
     // From a reset (origin, heading +x) the command drives a circle of

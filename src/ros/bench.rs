@@ -51,12 +51,28 @@ pub struct Timings {
     pub round_trips: Vec<Duration>,
     /// Wall time of the whole loop.
     pub total: Duration,
+    /// CPU time used meanwhile by this (client) process and by the answering
+    /// process (sim node or echo), all threads, in ns; `None` without Linux
+    /// schedstat. Unlike wall time this hardly depends on what else the
+    /// machine runs.
+    pub cpu_ns: Option<(u64, u64)>,
 }
 
 impl Timings {
     fn new(mut round_trips: Vec<Duration>, total: Duration) -> Self {
         round_trips.sort();
-        Self { round_trips, total }
+        Self {
+            round_trips,
+            total,
+            cpu_ns: None,
+        }
+    }
+
+    /// CPU microseconds per round trip: (client, answering process).
+    pub fn cpu_us_per_trip(&self) -> Option<(f64, f64)> {
+        let (c, s) = self.cpu_ns?;
+        let n = self.round_trips.len().max(1) as f64;
+        Some((c as f64 / n * 1e-3, s as f64 / n * 1e-3))
     }
 
     /// Round trips per second over the whole loop.
@@ -164,6 +180,28 @@ impl Drop for ChildGuard {
     }
 }
 
+/// CPU time of every thread of process `pid` so far, in ns (Linux
+/// `/proc/PID/task/*/schedstat`, first field).
+fn cpu_ns(pid: u32) -> Option<u64> {
+    let mut sum = 0u64;
+    for task in std::fs::read_dir(format!("/proc/{pid}/task")).ok()?.flatten() {
+        let text = std::fs::read_to_string(task.path().join("schedstat")).ok()?;
+        sum += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(sum)
+}
+
+/// Runs `f` and records the CPU time this process and `other` used meanwhile.
+fn with_cpu(other: u32, f: impl FnOnce() -> Result<Timings, RosError>) -> Result<Timings, RosError> {
+    let me = std::process::id();
+    let before = (cpu_ns(me), cpu_ns(other));
+    let mut t = f()?;
+    if let (Some(c0), Some(s0), Some(c1), Some(s1)) = (before.0, before.1, cpu_ns(me), cpu_ns(other)) {
+        t.cpu_ns = Some((c1.saturating_sub(c0), s1.saturating_sub(s0)));
+    }
+    Ok(t)
+}
+
 fn free_port() -> Result<u16, RosError> {
     let l =
         TcpListener::bind("127.0.0.1:0").map_err(|e| RosError::ros("find", "a free port", e))?;
@@ -265,11 +303,13 @@ pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchRepo
     };
     for _ in 0..opts.rounds.max(1) {
         ping.run(opts.warmup)?;
-        report.ping_pong.push(ping.run(opts.steps)?);
+        let echo_pid = echo.child.id();
+        report.ping_pong.push(with_cpu(echo_pid, || ping.run(opts.steps))?);
         if let (Some(lock), Some(sim)) = (lock.as_mut(), sim.as_mut()) {
             lock.reset()?;
             lock.run(opts.warmup, opts.command)?;
-            report.lockstep.push(lock.run(opts.steps, opts.command)?);
+            let sim_pid = sim.child.id();
+            report.lockstep.push(with_cpu(sim_pid, || lock.run(opts.steps, opts.command))?);
             sim.check_alive()?;
         }
         echo.check_alive()?;
