@@ -53,7 +53,10 @@ class Namespaces(unittest.TestCase):
         self.assertNotIn("/tf", topics)
         self.assertIn("/env0/clock", topics)
         self.assertIn("/env1/tf_static", topics)
+        n = self.scans["env1"].count()
         rospy.ServiceProxy("/env1/gazebo/reset_simulation", Empty)()
+        # A reset in lockstep hands out a fresh observation, on env1 only.
+        self.assertIsNotNone(self.scans["env1"].wait_for(lambda m: stamp_ns(m) == 0, 10, n))
 
 
 if __name__ == "__main__":
