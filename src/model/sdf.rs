@@ -497,6 +497,75 @@ mod tests {
             if element.ends_with("geometry/cylinder") && message.contains("<length>")), "{e}");
     }
 
+    fn fixture(name: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
+    }
+
+    #[test]
+    fn fixture_worlds_fail_with_file_element_and_line() {
+        let search = ModelSearchPath::new(vec![PathBuf::from("/nonexistent/models")], vec![]);
+        let path = fixture("broken.world");
+        match load_world(&path, &search).unwrap_err() {
+            ModelError::Xml { file, line, column, message } => {
+                assert_eq!(file, path);
+                // roxmltree notices the unclosed <model> at </world>.
+                assert_eq!(line, 12, "{message}");
+                assert!(column > 0);
+            }
+            other => panic!("{other}"),
+        }
+        let path = fixture("missing_include.world");
+        match load_world(&path, &search).unwrap_err() {
+            ModelError::MissingInclude { file, element, line, uri, searched } => {
+                assert_eq!((file, element.as_str(), line, uri.as_str()), (path, "world[missing_include]/include", 7, "model://no_such_model"));
+                assert_eq!(searched, [PathBuf::from("/nonexistent/models")]);
+            }
+            other => panic!("{other}"),
+        }
+        let path = fixture("bad_number.world");
+        match load_world(&path, &search).unwrap_err() {
+            ModelError::BadNumber { file, element, line, text, .. } => {
+                assert_eq!((file, element.as_str(), line, text.as_str()), (path, "world[bad_number]/model[post]/pose", 5, "1.0 2.0 0 0 0 zero"));
+            }
+            other => panic!("{other}"),
+        }
+        let path = fixture("no_such.world");
+        let e = load_world(&path, &search).unwrap_err();
+        assert!(matches!(&e, ModelError::Read { file, .. } if file == &path), "{e}");
+        let path = fixture("no_such_map.yaml");
+        let e = load_world(&path, &search).unwrap_err();
+        assert!(matches!(&e, ModelError::Read { file, .. } if file == &path), "{e}");
+    }
+
+    #[test]
+    fn nested_model_and_model_uri_mesh_are_welded_into_the_parent() {
+        let root = std::env::temp_dir().join(format!("pro_dueling_sdf_mesh_{}", std::process::id()));
+        let dir = root.join("rock");
+        std::fs::create_dir_all(dir.join("meshes")).unwrap();
+        std::fs::write(dir.join("model.sdf"), "<sdf version='1.6'><model name='rock'/></sdf>").unwrap();
+        std::fs::write(dir.join("meshes/rock.stl"), crate::model::stl::tests::tetra_binary()).unwrap();
+        let search = ModelSearchPath::new(vec![root.clone()], vec![]);
+        let xml = "<sdf><world name='w'><model name='outer'><pose>1 0 0 0 0 0</pose>\
+                   <model name='inner'><pose>0 2 0 0 0 0</pose><link name='l'><collision name='m'><geometry>\
+                   <mesh><uri>model://rock/meshes/rock.stl</uri><scale>2 2 2</scale></mesh></geometry></collision>\
+                   <visual name='v'><geometry><mesh><uri>model://rock/meshes/rock.dae</uri></mesh></geometry></visual></link></model>\
+                   </model></world></sdf>";
+        let w = parse_sdf_world(xml, Path::new("w.world"), &search).unwrap();
+        let outer = w.model("outer").unwrap();
+        assert_eq!(outer.collisions.len(), 1);
+        assert!(outer.visuals.is_empty(), "the COLLADA visual is skipped");
+        assert!((outer.collisions[0].pose.translation.vector - Vector3::new(0.0, 2.0, 0.0)).norm() < 1e-12);
+        match &outer.collisions[0].shape {
+            Shape::Mesh(m) => assert_eq!(m.vertices.iter().map(|v| v.z).fold(0.0, f64::max), 2.0),
+            other => panic!("{other:?}"),
+        }
+        // A COLLADA collision mesh is refused, not dropped.
+        let bad = xml.replace("rock.stl", "rock.dae");
+        let e = parse_sdf_world(&bad, Path::new("w.world"), &search).unwrap_err();
+        assert!(matches!(&e, ModelError::Unsupported { element, .. } if element.ends_with("collision[m]/geometry/mesh/uri")), "{e}");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+
     #[test]
     fn include_resolves_model_folder_config_and_overrides() {
         let root = std::env::temp_dir().join(format!("pro_dueling_sdf_inc_{}", std::process::id()));

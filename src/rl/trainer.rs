@@ -1,0 +1,571 @@
+//! The training loop over any [`RobotEnv`]: per step act -> env.step ->
+//! reward -> store -> learn; one [`EpisodeRecord`] per finished episode to a
+//! callback (the run-directory writer); checkpoints every K episodes and at
+//! the end; resume from a checkpoint; greedy evaluation.
+
+use super::agent::Agent;
+use super::config::RlConfig;
+use super::env::RobotEnv;
+use super::reward::Outcome;
+use super::task::{Task, TaskLogic};
+use super::RlError;
+use crate::model::Pose2;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Trainer settings (`trainer:` in `config/agent.yaml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainerConfig {
+    /// Steps per episode before a timeout (default: `400`, Table II). The
+    /// trainer uses [`Task::max_steps`]; build the task from this value.
+    pub max_steps: u32,
+    /// Write a checkpoint after every this many episodes (default: `1`, so a
+    /// killed run loses no finished episode; a checkpoint with a full replay
+    /// buffer is about 1.4 MB and takes a few ms, small next to an episode).
+    pub checkpoint_every: u32,
+}
+
+impl Default for TrainerConfig {
+    fn default() -> Self {
+        Self {
+            max_steps: 400,
+            checkpoint_every: 1,
+        }
+    }
+}
+
+impl TrainerConfig {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), RlError> {
+        if self.max_steps == 0 {
+            return Err(RlError::config("trainer.max_steps", self.max_steps, "must be > 0"));
+        }
+        if self.checkpoint_every == 0 {
+            return Err(RlError::config(
+                "trainer.checkpoint_every",
+                self.checkpoint_every,
+                "must be > 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One finished training episode (one CSV row of the run directory).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// Episode number, from 0.
+    pub episode: u32,
+    /// Control steps taken.
+    pub steps: u32,
+    /// Undiscounted sum of rewards.
+    #[serde(rename = "return")]
+    pub total_reward: f64,
+    pub outcome: Outcome,
+    /// Exploration rate used during the episode.
+    pub epsilon: f64,
+    /// Mean training loss over the episode's learning steps (`None` before
+    /// learning starts).
+    pub mean_loss: Option<f64>,
+    /// Wall-clock duration of the episode, seconds.
+    pub wall_time_s: f64,
+    /// Environment steps per wall-clock second during the episode
+    /// (including learning).
+    pub env_steps_per_s: f64,
+    /// Distance driven, metres (sum of straight segments between poses).
+    pub path_length_m: f64,
+    /// Learning steps taken so far in the run.
+    pub learn_steps: u64,
+}
+
+/// A greedy (epsilon = 0, no learning) run of the task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalResult {
+    pub outcome: Outcome,
+    pub steps: u32,
+    #[serde(rename = "return")]
+    pub total_reward: f64,
+    /// Robot poses from the start to the end, one per control step.
+    pub path: Vec<Pose2>,
+    pub path_length_m: f64,
+}
+
+/// What [`Trainer::run`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Episodes finished in this call.
+    pub episodes_run: u32,
+    /// `true` when the stop flag ended the run early.
+    pub stopped: bool,
+}
+
+/// Agent plus task plus progress: everything a training run needs.
+#[derive(Debug, Clone)]
+pub struct Trainer {
+    pub(crate) cfg: RlConfig,
+    pub(crate) task: Task,
+    pub(crate) agent: Agent,
+    pub(crate) records: Vec<EpisodeRecord>,
+    logic: TaskLogic,
+    checkpoint_path: Option<PathBuf>,
+    state: Vec<f32>,
+    next_state: Vec<f32>,
+}
+
+fn dist(a: &Pose2, b: &Pose2) -> f64 {
+    (a.x - b.x).hypot(a.y - b.y)
+}
+
+impl Trainer {
+    /// A fresh run of `task` with the configuration's agent.
+    pub fn new(cfg: RlConfig, task: Task) -> Result<Self, RlError> {
+        let cfg = cfg.resolved();
+        cfg.validate()?;
+        let agent = cfg.build_agent()?;
+        Self::from_parts(cfg, task, agent, Vec::new())
+    }
+
+    pub(crate) fn from_parts(
+        cfg: RlConfig,
+        task: Task,
+        agent: Agent,
+        records: Vec<EpisodeRecord>,
+    ) -> Result<Self, RlError> {
+        if task.max_steps == 0 {
+            return Err(RlError::config("task.max_steps", task.max_steps, "must be > 0"));
+        }
+        let logic = TaskLogic::new(&cfg)?;
+        let dim = logic.state_dim();
+        if agent.shape().input != dim || agent.shape().actions != logic.actions().len() {
+            return Err(RlError::Dimension {
+                what: "agent network vs. state/action configuration",
+                expected: dim,
+                got: agent.shape().input,
+            });
+        }
+        Ok(Self {
+            cfg,
+            task,
+            agent,
+            records,
+            logic,
+            checkpoint_path: None,
+            state: vec![0.0; dim],
+            next_state: vec![0.0; dim],
+        })
+    }
+
+    /// Continues a run from a checkpoint written by [`Self::save_checkpoint`]:
+    /// same agent, replay, RNG, counters and records; the configuration and
+    /// task are the checkpoint's.
+    pub fn resume(path: &Path) -> Result<Self, RlError> {
+        super::checkpoint::load_trainer(path)
+    }
+
+    /// Where [`Self::run`] writes checkpoints (`None`: nowhere).
+    pub fn set_checkpoint_path(&mut self, path: Option<PathBuf>) {
+        self.checkpoint_path = path;
+    }
+
+    /// Writes a checkpoint now (atomically; see [`super::checkpoint`]).
+    pub fn save_checkpoint(&self, path: &Path) -> Result<(), RlError> {
+        super::checkpoint::save_trainer(self, path)
+    }
+
+    /// Writes the online network alone (for `navigate_node` and PyTorch).
+    pub fn save_model(&self, path: &Path) -> Result<(), RlError> {
+        super::checkpoint::save_model(&self.agent, &self.cfg, path)
+    }
+
+    /// The resolved configuration.
+    pub fn config(&self) -> &RlConfig {
+        &self.cfg
+    }
+
+    /// The task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// The agent.
+    pub fn agent(&self) -> &Agent {
+        &self.agent
+    }
+
+    /// The agent, mutable.
+    pub fn agent_mut(&mut self) -> &mut Agent {
+        &mut self.agent
+    }
+
+    /// Records of all finished episodes of the run (across resumes).
+    pub fn records(&self) -> &[EpisodeRecord] {
+        &self.records
+    }
+
+    /// Number of finished episodes (the next episode's number).
+    pub fn episodes_done(&self) -> u32 {
+        self.records.len() as u32
+    }
+
+    /// Trains until `episodes` episodes of the run are finished (counting
+    /// those before a resume), calling `on_episode` after each and writing a
+    /// checkpoint every `trainer.checkpoint_every` episodes and at the end.
+    ///
+    /// The callback runs before the checkpoint, so after a crash the CSV may
+    /// hold rows past the checkpoint: truncate to [`Self::episodes_done`] of
+    /// the resumed trainer. `stop` is polled every step; a stop mid-episode
+    /// drops that episode (not recorded, no checkpoint: the last checkpoint
+    /// stays consistent) and returns `stopped = true`.
+    pub fn run<E: RobotEnv + ?Sized>(
+        &mut self,
+        env: &mut E,
+        episodes: u32,
+        on_episode: &mut dyn FnMut(&EpisodeRecord) -> Result<(), RlError>,
+        stop: Option<&AtomicBool>,
+    ) -> Result<RunSummary, RlError> {
+        let mut run = 0;
+        let stopped = |s: Option<&AtomicBool>| s.is_some_and(|f| f.load(Ordering::Relaxed));
+        while self.episodes_done() < episodes {
+            if stopped(stop) {
+                return Ok(RunSummary { episodes_run: run, stopped: true });
+            }
+            let Some(rec) = self.run_episode_inner(env, stop)? else {
+                return Ok(RunSummary { episodes_run: run, stopped: true });
+            };
+            run += 1;
+            on_episode(&rec)?;
+            let due = self.episodes_done() % self.cfg.trainer.checkpoint_every == 0
+                || self.episodes_done() >= episodes;
+            if due {
+                if let Some(p) = &self.checkpoint_path {
+                    self.save_checkpoint(p)?;
+                }
+            }
+        }
+        Ok(RunSummary { episodes_run: run, stopped: false })
+    }
+
+    /// Runs one training episode and records it.
+    pub fn run_episode<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<EpisodeRecord, RlError> {
+        match self.run_episode_inner(env, None)? {
+            Some(r) => Ok(r),
+            None => unreachable!("no stop flag given"),
+        }
+    }
+
+    fn run_episode_inner<E: RobotEnv + ?Sized>(
+        &mut self,
+        env: &mut E,
+        stop: Option<&AtomicBool>,
+    ) -> Result<Option<EpisodeRecord>, RlError> {
+        let t0 = Instant::now();
+        let goal = self.task.goal;
+        let epsilon = self.agent.epsilon();
+        let obs = env.reset(self.task.start, goal)?;
+        self.logic.observe(&obs, goal, &mut self.state)?;
+        let mut pose = obs.pose;
+        let (mut steps, mut ret, mut path_len) = (0u32, 0.0f64, 0.0f64);
+        let (mut loss_sum, mut loss_n) = (0.0f64, 0u32);
+        let mut outcome = Outcome::Timeout;
+        while steps < self.task.max_steps {
+            if stop.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                return Ok(None);
+            }
+            let a = self.agent.act(&self.state)?;
+            let (v, w) = self.logic.actions().command(a)?;
+            // Learn while the environment steps: a remote simulator (ROS
+            // lockstep) computes the period on the other core meanwhile. The
+            // learning step samples the replay before this step's transition
+            // is stored; that ordering is the same for every environment, so
+            // runs stay deterministic.
+            env.start_step(v, w)?;
+            if let Some(s) = self.agent.learn()? {
+                loss_sum += s.loss as f64;
+                loss_n += 1;
+            }
+            let obs = env.finish_step()?;
+            let f = self.logic.observe(&obs, goal, &mut self.next_state)?;
+            let j = self.logic.judge(&f, obs.collided);
+            // The agent learns from scaled rewards; the record keeps paper units.
+            let r = (j.reward * self.logic.learning_scale()) as f32;
+            self.agent
+                .observe(&self.state, a, r, &self.next_state, j.terminal.is_some())?;
+            steps += 1;
+            ret += j.reward;
+            path_len += dist(&pose, &obs.pose);
+            pose = obs.pose;
+            std::mem::swap(&mut self.state, &mut self.next_state);
+            if let Some(o) = j.terminal {
+                outcome = o;
+                break;
+            }
+        }
+        self.agent.end_episode();
+        let wall = t0.elapsed().as_secs_f64();
+        let rec = EpisodeRecord {
+            episode: self.records.len() as u32,
+            steps,
+            total_reward: ret,
+            outcome,
+            epsilon,
+            mean_loss: (loss_n > 0).then(|| loss_sum / loss_n as f64),
+            wall_time_s: wall,
+            env_steps_per_s: if wall > 0.0 { steps as f64 / wall } else { 0.0 },
+            path_length_m: path_len,
+            learn_steps: self.agent.counters().learn_steps,
+        };
+        self.records.push(rec.clone());
+        Ok(Some(rec))
+    }
+
+    /// Greedy run of the task (epsilon 0, nothing stored or learned, the
+    /// agent's RNG untouched).
+    pub fn evaluate<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<EvalResult, RlError> {
+        let goal = self.task.goal;
+        let obs = env.reset(self.task.start, goal)?;
+        self.logic.observe(&obs, goal, &mut self.state)?;
+        let mut path = vec![obs.pose];
+        let (mut steps, mut ret, mut len) = (0u32, 0.0f64, 0.0f64);
+        let mut outcome = Outcome::Timeout;
+        while steps < self.task.max_steps {
+            let a = self.agent.greedy(&self.state)?;
+            let (v, w) = self.logic.actions().command(a)?;
+            let obs = env.step(v, w)?;
+            let f = self.logic.observe(&obs, goal, &mut self.state)?;
+            let j = self.logic.judge(&f, obs.collided);
+            steps += 1;
+            ret += j.reward;
+            len += dist(path.last().unwrap_or(&obs.pose), &obs.pose);
+            path.push(obs.pose);
+            if let Some(o) = j.terminal {
+                outcome = o;
+                break;
+            }
+        }
+        Ok(EvalResult {
+            outcome,
+            steps,
+            total_reward: ret,
+            path,
+            path_length_m: len,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rl::agent::Algorithm;
+    use crate::rl::test_env::KinematicEnv;
+
+    fn small_cfg(algorithm: Algorithm) -> RlConfig {
+        let mut c = RlConfig::default();
+        c.agent.algorithm = algorithm;
+        c.agent.hidden = [24, 16];
+        c.agent.batch_size = 16;
+        c.agent.learning_starts = 32;
+        c.agent.target_update_every = 20;
+        c.agent.replay.capacity = 300;
+        c.agent.exploration.decay = 0.7;
+        c.trainer.max_steps = 60;
+        c
+    }
+
+    fn small_task() -> Task {
+        Task { start: Pose2::new(-1.0, -1.0, 0.3), goal: [1.0, 1.0], max_steps: 60 }
+    }
+
+    fn small_env() -> KinematicEnv {
+        KinematicEnv::new(3.0, vec![(0.0, 0.0, 0.3)])
+    }
+
+    fn temp_dir(tag: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("pd_rl_{tag}_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn assert_same_agent(a: &Agent, b: &Agent) {
+        assert_eq!(a.online().params(), b.online().params());
+        assert_eq!(a.target().params(), b.target().params());
+        assert_eq!(a.learner.adam, b.learner.adam);
+        assert_eq!(a.replay, b.replay);
+        assert_eq!(a.counters(), b.counters());
+        assert_eq!(a.rng, b.rng);
+    }
+
+    /// A record without its wall-clock fields, floats as bits.
+    type Stripped = (u32, u32, u64, Outcome, u64, Option<u64>, u64);
+
+    fn strip(r: &[EpisodeRecord]) -> Vec<Stripped> {
+        r.iter()
+            .map(|r| (r.episode, r.steps, r.total_reward.to_bits(), r.outcome, r.epsilon.to_bits(), r.mean_loss.map(f64::to_bits), r.learn_steps))
+            .collect()
+    }
+
+    #[test]
+    fn checkpoint_round_trip_continues_identically() {
+        for alg in [Algorithm::ProDueling, Algorithm::Dqn] {
+            let dir = temp_dir(&format!("ckpt_{}", alg.as_str()));
+            let path = dir.join("checkpoints/last.safetensors");
+            let mut a = Trainer::new(small_cfg(alg), small_task()).unwrap();
+            a.set_checkpoint_path(Some(path.clone()));
+            a.run(&mut small_env(), 5, &mut |_| Ok(()), None).unwrap();
+            assert!(a.agent().counters().learn_steps > 0, "learning must have started");
+            assert!(path.exists() && path.with_extension("json").exists());
+            assert!(!dir.join("checkpoints/last.safetensors.tmp").exists());
+
+            let mut b = Trainer::resume(&path).unwrap();
+            assert_same_agent(&a.agent, &b.agent);
+            assert_eq!(b.episodes_done(), 5);
+            assert_eq!(strip(a.records()), strip(b.records()));
+            assert_eq!(b.config(), a.config());
+
+            // Same greedy actions on many states.
+            for k in 0..50 {
+                let s: Vec<f32> = (0..14).map(|i| ((k * 14 + i) as f32 * 0.77).sin().abs()).collect();
+                assert_eq!(a.agent_mut().greedy(&s).unwrap(), b.agent_mut().greedy(&s).unwrap());
+            }
+            // Training continues bit-identically.
+            a.run(&mut small_env(), 9, &mut |_| Ok(()), None).unwrap();
+            b.run(&mut small_env(), 9, &mut |_| Ok(()), None).unwrap();
+            assert_same_agent(&a.agent, &b.agent);
+            assert_eq!(strip(a.records()), strip(b.records()));
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+
+    #[test]
+    fn model_file_loads_as_policy() {
+        let dir = temp_dir("model");
+        let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+        tr.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
+        let path = dir.join("model.safetensors");
+        tr.save_model(&path).unwrap();
+        let mut policy = crate::rl::Policy::load(&path).unwrap();
+        let mut env = small_env();
+        let obs = env.reset(small_task().start, small_task().goal).unwrap();
+        let d = policy.decide(&obs, small_task().goal).unwrap();
+        let mut logic = TaskLogic::new(tr.config()).unwrap();
+        let mut s = vec![0.0; 14];
+        logic.observe(&obs, small_task().goal, &mut s).unwrap();
+        assert_eq!(d.action, tr.agent_mut().greedy(&s).unwrap());
+        assert_eq!((d.linear, d.angular), tr.config().actions.command(d.action).unwrap());
+        assert_eq!(d.done, None);
+        // The tensor names a PyTorch user sees.
+        let bytes = std::fs::read(&path).unwrap();
+        let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+        let mut names = st.names();
+        names.sort();
+        assert_eq!(
+            names,
+            vec![
+                "online.advantage.bias",
+                "online.advantage.weight",
+                "online.fc1.bias",
+                "online.fc1.weight",
+                "online.fc2.bias",
+                "online.fc2.weight",
+                "online.value.bias",
+                "online.value.weight"
+            ]
+        );
+        // A policy can also be read from a checkpoint.
+        let ck = dir.join("ck.safetensors");
+        tr.save_checkpoint(&ck).unwrap();
+        let mut p2 = crate::rl::Policy::load(&ck).unwrap();
+        assert_eq!(p2.decide(&obs, small_task().goal).unwrap().action, d.action);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn bad_checkpoints_are_named_errors() {
+        let dir = temp_dir("badck");
+        let missing = dir.join("nope.safetensors");
+        assert!(matches!(Trainer::resume(&missing), Err(RlError::Io { .. })));
+        let junk = dir.join("junk.safetensors");
+        std::fs::write(&junk, b"not a safetensors file at all").unwrap();
+        assert!(matches!(Trainer::resume(&junk), Err(RlError::Checkpoint { .. })));
+        // A model file is not a checkpoint.
+        let tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+        let model = dir.join("model.safetensors");
+        tr.save_model(&model).unwrap();
+        match Trainer::resume(&model) {
+            Err(RlError::Checkpoint { path, reason }) => {
+                assert_eq!(path, model);
+                assert!(reason.contains("format"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn episodes_end_and_timeouts_bootstrap() {
+        // Collision: drive straight into the wall of a small arena.
+        let mut c = small_cfg(Algorithm::ProDueling);
+        c.agent.exploration.start = 0.0;
+        c.agent.exploration.end = 0.0;
+        let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [-0.9, 0.0], max_steps: 60 };
+        let mut tr = Trainer::new(c.clone(), task).unwrap();
+        let mut env = KinematicEnv::new(1.0, vec![]);
+        let rec = tr.run_episode(&mut env).unwrap();
+        assert_ne!(rec.outcome, Outcome::Goal);
+        let store = tr.agent().replay().store();
+        let last = store.len() - 1;
+        match rec.outcome {
+            Outcome::Collision => assert_eq!(store.terminals[last], 1),
+            Outcome::Timeout => {
+                assert_eq!(rec.steps, 60);
+                // Truncation: stored as non-terminal so the target bootstraps.
+                assert_eq!(store.terminals[last], 0);
+            }
+            Outcome::Goal => unreachable!(),
+        }
+        // Goal: start inside the goal radius of a goal straight ahead.
+        let near = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
+        let mut tr = Trainer::new(c.clone(), near).unwrap();
+        let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
+        assert_eq!((rec.outcome, rec.steps), (Outcome::Goal, 1));
+        // The record is in paper units (C + r_goal), the replay in learning units.
+        assert_eq!(rec.total_reward, 201.0);
+        let store = tr.agent().replay().store();
+        assert_eq!(store.terminals[0], 1);
+        assert_eq!(store.rewards[0], (201.0 * 0.005) as f32);
+        // Timeout: a 3-step limit in an open arena.
+        let short = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [1.0, 1.0], max_steps: 3 };
+        let mut tr = Trainer::new(c, short).unwrap();
+        let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
+        assert_eq!((rec.outcome, rec.steps), (Outcome::Timeout, 3));
+        assert_eq!(tr.agent().replay().store().terminals[..3], [0, 0, 0]);
+        // Chords of arcs of 0.03 m: slightly shorter than 0.09 m when turning.
+        assert!(rec.path_length_m > 0.089 && rec.path_length_m <= 0.09 + 1e-9, "{}", rec.path_length_m);
+    }
+
+    #[test]
+    fn stop_flag_drops_partial_episode() {
+        let stop = AtomicBool::new(false);
+        let mut tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+        let mut n = 0;
+        let s = tr
+            .run(&mut small_env(), 10, &mut |_| {
+                n += 1;
+                if n == 2 {
+                    stop.store(true, Ordering::Relaxed);
+                }
+                Ok(())
+            }, Some(&stop))
+            .unwrap();
+        assert_eq!(s, RunSummary { episodes_run: 2, stopped: true });
+        assert_eq!(tr.episodes_done(), 2);
+        assert_eq!(tr.agent().counters().episodes, 2);
+        // A failing callback stops the run with its error.
+        let mut tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+        let r = tr.run(&mut small_env(), 3, &mut |rec| Err(RlError::Callback { episode: rec.episode, message: "disk full".into() }), None);
+        assert!(matches!(r, Err(RlError::Callback { episode: 0, .. })));
+    }
+}
