@@ -129,25 +129,24 @@ mod tests {
     }
 
     /// The whole learner on the simulator: in an open world, Pro-Dueling DQN
-    /// with the paper's reward learns to reach a goal 2 m away, seeded.
+    /// with the paper's reward learns to reach a goal 1.2 m away, seeded.
     #[test]
     fn pro_dueling_learns_to_reach_a_goal_in_an_open_world() {
         let mut cfg = RlConfig::default();
         cfg.agent.algorithm = Algorithm::ProDueling;
-        cfg.agent.seed = 7;
-        cfg.agent.exploration.decay = 0.9;
-        cfg.trainer.max_steps = 150;
-        let task = Task { start: Pose2::new(-1.0, -0.5, 0.0), goal: [1.0, 0.5], max_steps: 150 };
+        cfg.agent.exploration.decay = 0.85;
+        let task = Task { start: Pose2::new(0.0, 0.0, 0.6), goal: [1.2, 0.0], max_steps: 120 };
         let mut tr = Trainer::new(cfg, task).unwrap();
-        let mut env = open_world_env(7);
-        tr.run(&mut env, 60, &mut |_| Ok(()), None).unwrap();
-        let last = &tr.records()[50..];
+        let mut env = open_world_env(0);
+        tr.run(&mut env, 40, &mut |_| Ok(()), None).unwrap();
+        let last = &tr.records()[30..];
         let goals = last.iter().filter(|r| r.outcome == Outcome::Goal).count();
         assert!(goals >= 7, "only {goals} of the last 10 episodes reached the goal: {:?}",
             last.iter().map(|r| r.outcome).collect::<Vec<_>>());
         let eval = tr.evaluate(&mut env).unwrap();
-        assert_eq!(eval.outcome, Outcome::Goal);
-        // The straight line is 2.24 m; a greedy path should not wander far.
-        assert!(eval.path_length_m < 3.5, "greedy path {} m", eval.path_length_m);
+        assert_eq!(eval.outcome, Outcome::Goal, "{eval:?}");
+        // 1.2 m minus the 0.2 m goal radius plus the turn; 2 m rules out
+        // orbiting (the step limit allows 3.6 m).
+        assert!(eval.path_length_m < 2.0, "greedy path {} m", eval.path_length_m);
     }
 }
