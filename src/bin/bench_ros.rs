@@ -36,6 +36,8 @@ fn run() -> Result<()> {
         command: (0.15, 0.75),
         ping_only: None,
     };
+    let exe = std::env::current_exe().context("cannot find this binary")?;
+    let mut sim_node = exe.with_file_name("pd_sim_node");
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -49,28 +51,41 @@ fn run() -> Result<()> {
             "--world" => opts.world = value(&mut args, "--world")?,
             "--robot" => opts.robot = value(&mut args, "--robot")?,
             "--no-sim-time" => opts.sim_time = false,
+            "--sim-node" => sim_node = value(&mut args, "--sim-node")?,
             "--ping-only" => opts.ping_only = Some(value(&mut args, "--ping-only")?),
             "-h" | "--help" => {
-                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--ping-only SAMPLES]");
+                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--ping-only SAMPLES] [--sim-node FILE]");
                 return Ok(());
             }
             other => bail!("unknown argument {other:?} (try --help)"),
         }
     }
-    let exe = std::env::current_exe().context("cannot find this binary")?;
-    let sim_node = exe.with_file_name("pd_sim_node");
     let report = bench::run(&opts, &exe, &sim_node)?;
     print_report(&opts, &report);
     Ok(())
 }
 
 fn line(name: &str, t: &Timings) {
+    let cpu = t
+        .cpu_us_per_trip()
+        .map(|(c, s)| format!("   CPU/trip: client {c:>5.1} us, server {s:>5.1} us"))
+        .unwrap_or_default();
     println!(
-        "  {name:<26} {:>8.0} round trips/s   p50 {:>6.0} us   p99 {:>6.0} us",
+        "  {name:<26} {:>8.0} round trips/s   p50 {:>6.0} us   p99 {:>6.0} us{cpu}",
         t.rate(),
         t.quantile_us(0.5),
         t.quantile_us(0.99)
     );
+}
+
+/// Mean CPU per trip over rounds: (client, server) in microseconds.
+fn mean_cpu(list: &[Timings]) -> Option<(f64, f64)> {
+    let v: Vec<(f64, f64)> = list.iter().filter_map(Timings::cpu_us_per_trip).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let n = v.len() as f64;
+    Some((v.iter().map(|x| x.0).sum::<f64>() / n, v.iter().map(|x| x.1).sum::<f64>() / n))
 }
 
 fn print_report(opts: &BenchOptions, r: &BenchReport) {
@@ -102,6 +117,12 @@ fn print_report(opts: &BenchOptions, r: &BenchReport) {
             BenchReport::total_rate(&r.lockstep),
             ratio,
             median
+        );
+    }
+    if let (Some(p), Some(l)) = (mean_cpu(&r.ping_pong), mean_cpu(&r.lockstep)) {
+        println!(
+            "CPU per round trip: ping-pong client {:.1} + echo {:.1} us; lockstep client {:.1} + sim node {:.1} us",
+            p.0, p.1, l.0, l.1
         );
     }
     // From a reset (origin, heading +x) the command drives a circle of
