@@ -8,7 +8,8 @@ nav_msgs/Path holds the driven path (one pose per observation, ending at the
 goal, the same length as the result says), that the robot stopped (in
 lockstep: the one step of the final zero twist, then no more),
 with `~send_goal` that goals come from move_base_simple/goal as rviz sends
-them (and one in a foreign frame is refused), and, when asked, that the task's obstacles were spawned and are in the
+them (and one in a foreign frame is refused), with `~result_file` that the
+file holds the same result and its path CSV, and, when asked, that the task's obstacles were spawned and are in the
 simulator. Private parameters say what to expect.
 """
 
@@ -134,6 +135,20 @@ class Navigate(unittest.TestCase):
         # at most 0.035 m/s for the base (and in lockstep time then stands
         # still). A robot still driving would report 0.15 m/s.
         self.assertLess(abs(odom.twist.twist.linear.x), 0.075, "the last command did not stop the robot")
+
+    def test_result_file(self):
+        path = rospy.get_param("~result_file", "")
+        if not path:
+            return
+        with open(path) as f:
+            self.assertEqual(json.load(f), self.result)
+        csv = path[: -len(".json")] + "_path.csv"
+        with open(csv) as f:
+            rows = [l.strip().split(",") for l in f if l.strip()]
+        self.assertEqual(rows[0], ["step", "x", "y", "yaw", "outcome"])
+        self.assertEqual(len(rows) - 1, self.result["steps"] + 1)
+        self.assertEqual({r[4] for r in rows[1:]}, {"goal"})
+        self.assertAlmostEqual(float(rows[-1][1]), self.result["end"]["x"], places=9)
 
     def test_obstacles_spawned(self):
         spawned = {o["name"]: o for o in self.result["obstacles"]}
