@@ -106,3 +106,19 @@ def wait_until(pred, timeout=10.0, period=0.02):
             return True
         time.sleep(period)
     return pred()
+
+
+def settle(inboxes, quiet=0.5, timeout=10.0):
+    """Waits until none of `inboxes` has received anything for `quiet`
+    seconds (or `timeout` passes); returns whether it went quiet."""
+    end = time.monotonic() + timeout
+    counts = [b.count() for b in inboxes]
+    since = time.monotonic()
+    while time.monotonic() < end:
+        time.sleep(0.05)
+        now = [b.count() for b in inboxes]
+        if now != counts:
+            counts, since = now, time.monotonic()
+        elif time.monotonic() - since >= quiet:
+            return True
+    return False

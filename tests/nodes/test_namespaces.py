@@ -14,7 +14,7 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 from tf2_msgs.msg import TFMessage
 
-from pd_testlib import Inbox, stamp_ns, wait_until
+from pd_testlib import Inbox, settle, stamp_ns, wait_until
 
 
 class Namespaces(unittest.TestCase):
@@ -36,6 +36,10 @@ class Namespaces(unittest.TestCase):
             assert cls.scans[ns].wait_for(lambda m: True, 30) is not None
 
     def test_stepping_one_leaves_the_other(self):
+        # Messages from start-up or from the other test's reset of env1 may
+        # still be in flight (scan, odom and clock travel on separate
+        # connections); count only once env1 has been quiet for a while.
+        settle([self.scans["env1"], self.clocks["env1"]])
         n1, c1 = self.scans["env1"].count(), self.clocks["env1"].count()
         for k in range(3):
             n0 = self.scans["env0"].count()
