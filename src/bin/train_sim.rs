@@ -6,7 +6,8 @@
 //! check a model quickly before a ROS run.
 //!
 //! ```text
-//! pd_train_sim train --out DIR [--task mixed1] [--episodes N] [--seed S]
+//! pd_train_sim train --out DIR [--task mixed1] [--tasks config/tasks.yaml] [--episodes N]
+//!                    [--seed S] [--sim-seed S (default: --seed)]
 //!                    [--algorithm pro_dueling|dqn|dueling|per] [--config config/agent.yaml]
 //!                    [--random-tasks discrete,u_shape,mixed1,mixed2,empty]   (task or world names)
 //!                    [--validate-every N [--validate-tasks 30]]
@@ -75,8 +76,8 @@ where
     }
 }
 
-fn task(name: &str) -> Result<TaskSpec> {
-    let path = root().join("config/tasks.yaml");
+fn task(name: &str, file: Option<&String>) -> Result<TaskSpec> {
+    let path = file.map_or_else(|| root().join("config/tasks.yaml"), PathBuf::from);
     let tasks = model::load_tasks(&path)?;
     model::find_task(&tasks, name)
         .cloned()
@@ -239,7 +240,7 @@ impl RobotEnv for RandomTasks {
 
 /// The world of a task, or a world of `worlds/` by name.
 fn arena(name: &str, seed: u64) -> Result<Arena> {
-    let path = match task(name) {
+    let path = match task(name, None) {
         Ok(t) => t.world_path(&root()),
         Err(_) => pro_dueling::ros::params::resolve_world(name, &root()),
     };
@@ -260,11 +261,14 @@ fn arena(name: &str, seed: u64) -> Result<Arena> {
 
 fn train(o: &HashMap<String, String>) -> Result<()> {
     let out = PathBuf::from(o.get("out").ok_or_else(|| anyhow!("train needs --out DIR"))?);
-    let spec = task(o.get("task").map_or("mixed1", String::as_str))?;
+    let spec = task(o.get("task").map_or("mixed1", String::as_str), o.get("tasks"))?;
     let config_path = o.get("config").map_or_else(|| root().join("config/agent.yaml"), PathBuf::from);
     let mut cfg = RlConfig::load(&config_path)?;
     let seed: u64 = parse(o, "seed", cfg.agent.seed)?;
     cfg.agent.seed = seed;
+    // The simulator's seed (laser noise) is the learner's unless given, as
+    // train.launch does with its one `seed` argument.
+    let sim_seed: u64 = parse(o, "sim-seed", seed)?;
     if let Some(a) = o.get("algorithm") {
         cfg.agent.algorithm = serde_yaml_ng::from_str::<Algorithm>(a).map_err(|e| anyhow!("--algorithm {a:?}: {e}"))?;
     }
@@ -280,7 +284,7 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
         }
     };
     let mut env: Box<dyn RobotEnv> = match arenas(seed)? {
-        None => Box::new(SimEnv::new(simulator(&spec, seed)?, SimEnvConfig::default())?),
+        None => Box::new(SimEnv::new(simulator(&spec, sim_seed)?, SimEnvConfig::default())?),
         Some(arenas) => {
             for a in &arenas {
                 println!("random tasks in {}: x {:.2}..{:.2}, y {:.2}..{:.2}", a.name, a.bounds[0], a.bounds[1], a.bounds[2], a.bounds[3]);
@@ -382,7 +386,7 @@ fn without_contacts(obs: Observation) -> Observation {
 
 fn drive(o: &HashMap<String, String>) -> Result<()> {
     let model = o.get("model").ok_or_else(|| anyhow!("drive needs --model FILE_OR_RUN_DIR"))?;
-    let spec = task(o.get("task").map_or("corridor", String::as_str))?;
+    let spec = task(o.get("task").map_or("corridor", String::as_str), o.get("tasks"))?;
     let goal = match o.get("goal") {
         None => spec.goal,
         Some(g) => match numbers(g, "goal")?[..] {

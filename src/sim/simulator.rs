@@ -82,6 +82,26 @@ struct ModelEntry {
     parts: Vec<ShapePart>,
 }
 
+/// The laser noise of the scan taken at simulated time `time_ns` after the
+/// `resets`-th `reset` (time restarts at 0 there, and the noise must not
+/// repeat): a ChaCha8 stream of its own per instant (the key mixes seed and
+/// reset count with a constant, so it never meets the odometry stream).
+/// Noise is thus a function of seed, reset count and simulated time, not of
+/// how many scans were taken before: reading
+/// the scan twice at one instant (lockstep's first observation after a
+/// teleport, a second client) gives the same ranges and shifts nothing
+/// later, so an in-process run and a ROS run of the same seed see the same
+/// noise.
+fn laser_noise_rng(seed: u64, resets: u64, time_ns: u64) -> ChaCha8Rng {
+    const LASER_KEY: u64 = 0x4C41_5345_5221_0001; // "LASER!" + version
+    // Odd multiplier (2^64 / golden ratio): distinct reset counts give
+    // distinct keys.
+    let key = seed ^ LASER_KEY ^ resets.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let mut rng = ChaCha8Rng::seed_from_u64(key);
+    rng.set_stream(time_ns);
+    rng
+}
+
 /// The deterministic simulator; see the module docs.
 #[derive(Debug)]
 pub struct Simulator {
@@ -91,10 +111,12 @@ pub struct Simulator {
     models: Vec<ModelEntry>,
     drive: DriveParams,
     laser: Option<LaserModel>,
-    laser_rng: ChaCha8Rng,
     odom_rng: ChaCha8Rng,
 
     time_ns: u64,
+    /// `reset` calls since construction or `reseed` (part of the laser
+    /// noise key).
+    resets: u64,
     pose: Pose2,
     command: (f64, f64),
     /// Current rim speeds (m/s), left and right.
@@ -288,8 +310,6 @@ impl Simulator {
                 })?;
         }
 
-        let mut laser_rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-        laser_rng.set_stream(0);
         let mut odom_rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         odom_rng.set_stream(1);
         let n_rays = laser.as_ref().map_or(0, |l| l.local_dirs.len());
@@ -301,9 +321,9 @@ impl Simulator {
             models: Vec::new(),
             drive,
             laser,
-            laser_rng,
             odom_rng,
             time_ns: 0,
+            resets: 0,
             pose: spawn,
             command: (0.0, 0.0),
             rim: [0.0; 2],
@@ -532,7 +552,7 @@ impl Simulator {
 
     /// One laser scan from the current pose: one batched ray cast in the
     /// sensor's scan plane, ranges masked as Gazebo does, noise from the
-    /// seeded laser stream when `laser_noise` is on. A robot without a laser
+    /// seed and the simulated time (see `laser_noise_rng`) when `laser_noise` is on. A robot without a laser
     /// gets a scan with no ranges.
     pub fn scan(&mut self) -> Scan {
         let time = self.time();
@@ -570,7 +590,7 @@ impl Simulator {
         let mut ranges = Vec::with_capacity(self.ray_hits.len());
         laser.fill_ranges(
             &self.ray_hits,
-            noisy.then_some(&mut self.laser_rng),
+            noisy.then(|| laser_noise_rng(self.cfg.seed, self.resets, self.time_ns)).as_mut(),
             &mut ranges,
         );
         laser.scan(ranges, time)
@@ -592,6 +612,7 @@ impl Simulator {
     /// streams continue (call [`Self::reseed`] to restart them).
     pub fn reset(&mut self) {
         self.time_ns = 0;
+        self.resets = self.resets.wrapping_add(1);
         self.reset_world();
     }
 
@@ -612,8 +633,7 @@ impl Simulator {
     /// simulator built with this seed.
     pub fn reseed(&mut self, seed: u64) {
         self.cfg.seed = seed;
-        self.laser_rng = ChaCha8Rng::seed_from_u64(seed);
-        self.laser_rng.set_stream(0);
+        self.resets = 0;
         self.odom_rng = ChaCha8Rng::seed_from_u64(seed);
         self.odom_rng.set_stream(1);
     }
@@ -1204,6 +1224,35 @@ mod tests {
             },
         ));
         assert_ne!(a.0, truth.0);
+    }
+
+    #[test]
+    fn laser_noise_depends_on_time_not_on_how_often_one_looks() {
+        let cfg = SimConfig { seed: 9, ..SimConfig::default() };
+        let scene = || vec![cylinder("c", 1.0, 0.0, 0.3, 0.5)];
+        let mut once = sim_with(scene(), cfg.clone());
+        let mut twice = sim_with(scene(), cfg);
+        let bits = |s: &Scan| s.ranges.iter().map(|r| r.to_bits()).collect::<Vec<_>>();
+        // Same instant, same noise; an extra look shifts nothing later.
+        assert_eq!(bits(&twice.scan()), bits(&twice.scan()));
+        for sim in [&mut once, &mut twice] {
+            sim.set_command(0.1, 0.2);
+            sim.step(0.2);
+        }
+        let later = bits(&once.scan());
+        assert_eq!(later, bits(&twice.scan()));
+        // Another instant, other noise (the pose barely changed).
+        once.step(0.01);
+        assert_ne!(bits(&once.scan()), later);
+        // A reset restarts time but not the noise.
+        let at_zero = {
+            let mut fresh = sim_with(scene(), SimConfig { seed: 9, ..SimConfig::default() });
+            bits(&fresh.scan())
+        };
+        once.reset();
+        assert_ne!(bits(&once.scan()), at_zero);
+        once.reseed(9);
+        assert_eq!(bits(&once.scan()), at_zero);
     }
 
     #[test]

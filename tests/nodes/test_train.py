@@ -4,11 +4,17 @@
 import csv
 import json
 import os
+import subprocess
+import tempfile
 import time
 import unittest
 
+import rospkg
 import rospy
 import rostest
+
+# What an episode's learning is made of; wall-clock columns are left out.
+SAME = ("episode", "steps", "return", "outcome", "epsilon", "mean_loss")
 
 
 def read_rows(path):
@@ -16,14 +22,41 @@ def read_rows(path):
         return list(csv.DictReader(f))
 
 
+def wait_for_summary(run_dir, timeout=360):
+    summary = os.path.join(run_dir, "summary.json")
+    deadline = time.time() + timeout
+    while not os.path.exists(summary) and time.time() < deadline and not rospy.is_shutdown():
+        time.sleep(0.5)
+    return summary
+
+
 class TrainOverRos(unittest.TestCase):
+    def test_in_process_run_is_the_same_run(self):
+        """The ROS loop (sim_node + train_node over topics and services) and
+        the in-process loop (SimEnv, no ROS) give the same episodes, loss for
+        loss, for the same seeds: what the fast in-process experiments
+        measure is what a ROS run would."""
+        run_dir = rospy.get_param("~run_dir")
+        self.assertTrue(os.path.exists(wait_for_summary(run_dir)), "train_node wrote no summary.json")
+        root = rospkg.RosPack().get_path("pro_dueling")
+        exe = os.path.join(root, "target", os.environ.get("PRO_DUELING_PROFILE", "release"), "pd_train_sim")
+        out = tempfile.mkdtemp(prefix="pd_train_sim_")
+        subprocess.run(
+            [exe, "train", "--out", out, "--task", "open",
+             "--tasks", os.path.join(root, "tests/fixtures/tasks_easy.yaml"),
+             "--config", os.path.join(root, "tests/fixtures/agent_easy.yaml"),
+             "--sim-seed", str(rospy.get_param("~sim_seed"))],
+            check=True, stdout=subprocess.DEVNULL, timeout=300)
+        ros = [[r[k] for k in SAME] for r in read_rows(os.path.join(run_dir, "episodes.csv"))]
+        local = [[r[k] for k in SAME] for r in read_rows(os.path.join(out, "episodes.csv"))]
+        self.assertEqual(len(ros), len(local))
+        for a, b in zip(ros, local):
+            self.assertEqual(a, b, "first different episode (ROS vs in-process)")
+
     def test_learns_and_writes_the_run_directory(self):
         run_dir = rospy.get_param("~run_dir")
         episodes = int(rospy.get_param("~episodes"))
-        summary = os.path.join(run_dir, "summary.json")
-        deadline = time.time() + 360
-        while not os.path.exists(summary) and time.time() < deadline and not rospy.is_shutdown():
-            time.sleep(0.5)
+        summary = wait_for_summary(run_dir)
         self.assertTrue(os.path.exists(summary), "train_node wrote no summary.json in 360 s")
         rows = read_rows(os.path.join(run_dir, "episodes.csv"))
         self.assertEqual([int(r["episode"]) for r in rows], list(range(episodes)))
