@@ -8,7 +8,8 @@
 //! ```text
 //! pd_train_sim train --out DIR [--task mixed1] [--tasks config/tasks.yaml] [--episodes N]
 //!                    [--seed S] [--sim-seed S (default: --seed)]
-//!                    [--algorithm pro_dueling|dqn|dueling|per] [--config config/agent.yaml]
+//!                    [--algorithm pro_dueling|dqn|dueling|per] [--reward paper|sparse]
+//!                    [--config config/agent.yaml]
 //!                    [--random-tasks discrete,u_shape,mixed1,mixed2,empty]   (task or world names)
 //!                    [--validate-every N [--validate-tasks 30]]
 //! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--world NAME] [--start X,Y,YAW] [--goal X,Y]
@@ -29,9 +30,12 @@
 //! `validate --model M --random-tasks ... [--seed S]` drives a model through
 //! the same validation tasks with `navigate_node`'s `Navigator`.
 //!
-//! `train` writes `DIR/config.yaml`, `DIR/episodes.csv`, `DIR/model.safetensors`,
-//! `DIR/eval_path.csv` (the greedy path after training) and prints one line per
-//! episode. `drive` prints the result as the JSON `navigate_node` publishes
+//! `train` writes the run directory train_node writes (`DIR/config.yaml`,
+//! `episodes.csv`, `model.safetensors`, `eval_path.csv` (the greedy path after
+//! training), `world_2d.json`, `summary.json`, `plots/`) and prints one line
+//! per episode. Without `--random-tasks`, the episodes are exactly those of
+//! `train.launch` with the same seed in lockstep mode (the train rostest
+//! checks it), in less time. `drive` prints the result as the JSON `navigate_node` publishes
 //! (without the ROS-only fields).
 
 use anyhow::{anyhow, bail, Context, Result};
@@ -272,6 +276,9 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     if let Some(a) = o.get("algorithm") {
         cfg.agent.algorithm = serde_yaml_ng::from_str::<Algorithm>(a).map_err(|e| anyhow!("--algorithm {a:?}: {e}"))?;
     }
+    if let Some(r) = o.get("reward") {
+        cfg.reward.kind = Some(serde_yaml_ng::from_str(r).map_err(|e| anyhow!("--reward {r:?} (paper or sparse): {e}"))?);
+    }
     let cfg = cfg.resolved();
     let episodes: u32 = parse(o, "episodes", spec.episodes.max(1))?;
     let t = Task { start: spec.start_pose(), goal: spec.goal, max_steps: cfg.trainer.max_steps };
@@ -356,10 +363,21 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
         }
         None => trainer.save_model(&model_path)?,
     }
-    // The greedy path on the named task (not a random one).
-    let mut task_env = SimEnv::new(simulator(&spec, seed)?, SimEnvConfig::default())?;
-    let eval = trainer.evaluate(&mut task_env)?;
+    // The greedy path on the named task (not a random one): in the training
+    // simulator, as train_node does, so both give the same path.
+    let eval = if o.contains_key("random-tasks") {
+        trainer.evaluate(&mut SimEnv::new(simulator(&spec, sim_seed)?, SimEnvConfig::default())?)?
+    } else {
+        trainer.evaluate(&mut *env)?
+    };
     run.write_eval_path(&PathRecord::from(&eval))?;
+    // The 2D map (plots, lower bound), summary.json and plots, as train_node
+    // writes them.
+    let search = ModelSearchPath::from_env(&root());
+    let world = model::load_world(&spec.world_path(&root()), &search)?;
+    let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
+    run.write_world(&report::WorldMap2d::from_task(&world, &spec, robot.footprint_radius(), cfg.reward.goal_distance))?;
+    report::finish_run(&out, &report::ReportOptions::default())?;
     let goals = trainer.records().iter().rev().take(50).filter(|r| r.outcome == pro_dueling::rl::Outcome::Goal).count();
     println!(
         "trained {} on {} for {episodes} episodes (seed {seed}) in {wall:.1} s, {:.0} env steps/s; \

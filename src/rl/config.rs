@@ -24,13 +24,15 @@ pub struct RlConfig {
 }
 
 impl RlConfig {
-    /// Parses YAML; `source` names the file in errors.
+    /// Parses and validates YAML; `source` names the file in errors. A
+    /// `reward.kind` left open (`null`) stays open, so an algorithm chosen
+    /// after loading (a launch argument) still picks its own reward; call
+    /// [`Self::resolved`] once every override is in.
     pub fn from_yaml_str(text: &str, source: &Path) -> Result<Self, RlError> {
         let cfg: RlConfig = serde_yaml_ng::from_str(text).map_err(|e| RlError::ConfigParse {
             path: source.to_path_buf(),
             message: e.to_string(),
         })?;
-        let cfg = cfg.resolved();
         cfg.validate()?;
         Ok(cfg)
     }
@@ -89,15 +91,21 @@ mod tests {
     fn shipped_config_parses_to_defaults() {
         let text = include_str!("../../config/agent.yaml");
         let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent.yaml")).unwrap();
-        assert_eq!(cfg, RlConfig::default().resolved());
+        assert_eq!(cfg, RlConfig::default());
         assert_eq!(cfg.reward_kind(), RewardKind::Paper);
+        assert_eq!(cfg.resolved().reward.kind, Some(RewardKind::Paper));
     }
 
     #[test]
     fn reward_default_follows_algorithm() {
         let dqn = RlConfig::from_yaml_str("agent: {algorithm: dqn}", Path::new("x.yaml")).unwrap();
         assert_eq!(dqn.agent.algorithm, Algorithm::Dqn);
-        assert_eq!(dqn.reward.kind, Some(RewardKind::Sparse));
+        assert_eq!(dqn.reward_kind(), RewardKind::Sparse);
+        assert_eq!(dqn.resolved().reward.kind, Some(RewardKind::Sparse));
+        // The algorithm may be chosen after loading; the open reward follows.
+        let mut later = RlConfig::from_yaml_str("agent: {algorithm: pro_dueling}", Path::new("x.yaml")).unwrap();
+        later.agent.algorithm = Algorithm::Dqn;
+        assert_eq!(later.resolved().reward_kind(), RewardKind::Sparse);
         let fair = RlConfig::from_yaml_str("agent: {algorithm: dqn}\nreward: {kind: paper}", Path::new("x.yaml")).unwrap();
         assert_eq!(fair.reward_kind(), RewardKind::Paper);
     }

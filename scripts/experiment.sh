@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# The paper's comparison, made repeatable: trains every algorithm on every
+# paper world with several seeds, then writes the comparison figures and
+# tables. Each run is exactly the run `roslaunch pro_dueling train.launch`
+# makes with the same seed in lockstep mode (the train rostest checks that
+# pd_train_sim and train_node give the same episodes); --ros runs them over
+# ROS instead, one after the other.
+#
+#   bash scripts/experiment.sh [--out DIR] [--seeds "1 2 3"] [--worlds "discrete u_shape mixed1 mixed2"]
+#                              [--algorithms "pro_dueling dqn"] [--jobs N] [--ros] [--episodes N] [--config FILE]
+#                              [--reward paper|sparse (default: each algorithm's own, as in the paper)]
+#
+# Output: DIR/WORLD/ALGORITHM_seedS/ (run directories), DIR/WORLD/compare/
+# (figures + table.md per world), DIR/results.md (all worlds). Runs that
+# already have a summary.json are kept, so an interrupted experiment
+# continues where it stopped (a half-finished run is started again).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="$here/runs/experiment"
+seeds="1 2 3"
+worlds="discrete u_shape mixed1 mixed2"
+algorithms="pro_dueling dqn"
+jobs=1
+ros=false
+episodes=""
+config=""
+reward=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift 2 ;;
+    --seeds) seeds="$2"; shift 2 ;;
+    --worlds) worlds="$2"; shift 2 ;;
+    --algorithms) algorithms="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
+    --episodes) episodes="$2"; shift 2 ;;
+    --config) config="$(realpath "$2")"; shift 2 ;;
+    --reward) reward="$2"; shift 2 ;;
+    --ros) ros=true; shift ;;
+    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
+    *) echo "experiment.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
+  esac
+done
+profile="${PRO_DUELING_PROFILE:-release}"
+bin="$here/target/$profile"
+for b in pd_train_sim pd_report; do
+  [ -x "$bin/$b" ] || { echo "experiment.sh: $bin/$b is missing; run bash scripts/setup.sh first" >&2; exit 1; }
+done
+mkdir -p "$out"
+
+# One line per run: world algorithm seed.
+plan="$(for w in $worlds; do for a in $algorithms; do for s in $seeds; do echo "$w $a $s"; done; done; done)"
+
+run_one() {
+  local w="$1" a="$2" s="$3" dir="$out/$1/$2_seed$3"
+  if [ -f "$dir/summary.json" ]; then echo "experiment: $w $a seed $s: done before, kept"; return 0; fi
+  rm -rf "$dir"
+  mkdir -p "$(dirname "$dir")"
+  local t0=$SECONDS
+  if $ros; then
+    source "$here/scripts/env.sh"
+    local port
+    port="$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')"
+    # Spawn at the task's start, as train_WORLD.launch does.
+    local start
+    start="$(/usr/bin/python3 -c 'import sys, yaml
+t = [t for t in yaml.safe_load(open(sys.argv[1]))["tasks"] if t["name"] == sys.argv[2]][0]
+print("x:=%s y:=%s yaw:=%s" % tuple(t["start"][:3]))' "$here/config/tasks.yaml" "$w")"
+    # shellcheck disable=SC2086
+    ROS_MASTER_URI="http://localhost:$port" roslaunch -p "$port" pro_dueling train.launch task:="$w" $start \
+      algorithm:="$a" seed:="$s" run_dir:="$dir" ${episodes:+episodes:=$episodes} ${config:+config:=$config} ${reward:+reward:=$reward} \
+      > "$dir.log" 2>&1
+  else
+    "$bin/pd_train_sim" train --out "$dir" --task "$w" --algorithm "$a" --seed "$s" \
+      ${episodes:+--episodes $episodes} ${config:+--config $config} ${reward:+--reward $reward} > "$dir.log" 2>&1
+  fi
+  [ -f "$dir/summary.json" ] || { echo "experiment: $w $a seed $s FAILED, see $dir.log" >&2; return 1; }
+  echo "experiment: $w $a seed $s: $(tail -1 "$dir.log" | cut -c1-160) ($((SECONDS - t0)) s)"
+}
+export -f run_one
+export out here bin ros episodes config reward
+
+if $ros; then jobs=1; fi
+echo "$plan" | xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _
+
+all=()
+for w in $worlds; do
+  runs=("$out/$w"/*_seed*/)
+  "$bin/pd_report" compare --out "$out/$w/compare" "${runs[@]}" > /dev/null
+  all+=("${runs[@]}")
+done
+"$bin/pd_report" table --out "$out/results.md" "${all[@]}" > /dev/null
+echo "experiment: figures in $out/WORLD/compare, tables in $out/results.md"
