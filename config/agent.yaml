@@ -56,6 +56,9 @@ reward:
   collision_distance: 0.18     # c_o, metres from the laser at the robot centre
   use_contact: true            # a simulator contact also ends the episode as a collision
   scale: 0.005                 # rewards x this before learning (Q in units of ~1); records keep the units above
+  shaping: none                # none | geodesic: learn from R + gamma*Phi(s') - Phi(s), Phi = -w * (distance
+                               #   to the goal round the map's obstacles); Ng et al. 1999; not in the paper
+  shaping_weight: 10.0         # w, reward units per metre
 
 actions:                       # Table I
   linear_speed: 0.15           # m/s, constant

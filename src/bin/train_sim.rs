@@ -310,6 +310,15 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
         }
     };
     let mut trainer = Trainer::new(cfg.clone(), t)?;
+    if cfg.reward.shaping != pro_dueling::rl::Shaping::None {
+        if o.contains_key("random-tasks") {
+            bail!("reward.shaping needs one task's map; it does not work with --random-tasks");
+        }
+        let search = ModelSearchPath::from_env(&root());
+        let world = model::load_world(&spec.world_path(&root()), &search)?;
+        let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
+        trainer.set_shaping_field(pro_dueling::rl::shaping_field(&cfg, &world, spec.goal, robot.footprint_radius()));
+    }
     let mut run = RunDir::create(&out, &cfg)?;
     let t0 = std::time::Instant::now();
     let mut steps = 0u64;

@@ -57,6 +57,7 @@
 //!   turtlebot3_gazebo models it ([`Laser::turtlebot3_lds`]). Otherwise the
 //!   robot has no laser (`Robot::laser` is `None`).
 
+pub mod distance_field;
 pub mod error;
 pub mod footprint;
 pub mod geometry;
@@ -72,6 +73,7 @@ mod urdf;
 pub mod world;
 mod xml;
 
+pub use distance_field::GeodesicField;
 pub use error::ModelError;
 pub use footprint::{Footprint2d, FOOTPRINT_Z_MAX, FOOTPRINT_Z_MIN};
 pub use geometry::{PlacedShape, Pose2, Shape, TriangleMesh};

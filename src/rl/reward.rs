@@ -68,6 +68,28 @@ pub struct RewardConfig {
     /// hundreds take tens of thousands of steps just to reach their scale;
     /// Mnih et al. (2015) clip rewards to [-1, 1] for the same reason.
     pub scale: f64,
+    /// Potential-based shaping added to what the agent learns (not part of
+    /// the paper; default: `none`). See [`Shaping`].
+    pub shaping: Shaping,
+    /// Potential per metre of geodesic distance, reward units (default:
+    /// `10.0`: 0.3 per 3 cm step of progress along the way round).
+    pub shaping_weight: f64,
+}
+
+/// Potential-based reward shaping (Ng, Harada and Russell 1999): the agent
+/// learns from `R + gamma * Phi(s') - Phi(s)` with `Phi(s) = -w * d(s)` and
+/// `Phi = 0` in terminal states, which leaves the optimal policy unchanged.
+/// Episode returns in the records stay the unshaped `R`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shaping {
+    /// The paper's reward alone.
+    #[default]
+    None,
+    /// `d` = geodesic distance to the goal round the obstacles of the world's
+    /// map (`model::GeodesicField`, 5 cm grid, robot radius clearance). The
+    /// map is used for the reward only; the state stays laser + goal.
+    Geodesic,
 }
 
 impl Default for RewardConfig {
@@ -81,6 +103,8 @@ impl Default for RewardConfig {
             collision_distance: 0.18,
             use_contact: true,
             scale: 0.005,
+            shaping: Shaping::None,
+            shaping_weight: 10.0,
         }
     }
 }
@@ -134,6 +158,9 @@ impl RewardConfig {
             if !v.is_finite() {
                 return Err(RlError::config(field, v, "must be finite"));
             }
+        }
+        if !(self.shaping_weight.is_finite() && self.shaping_weight >= 0.0) {
+            return Err(RlError::config("reward.shaping_weight", self.shaping_weight, "must be >= 0"));
         }
         if !(self.scale.is_finite() && self.scale > 0.0) {
             return Err(RlError::config("reward.scale", self.scale, "must be > 0"));

@@ -6,13 +6,14 @@
 use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::RobotEnv;
-use super::reward::Outcome;
+use super::reward::{Outcome, Shaping};
 use super::task::{Task, TaskLogic};
 use super::RlError;
-use crate::model::Pose2;
+use crate::model::{GeodesicField, Pose2, World};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Trainer settings (`trainer:` in `config/agent.yaml`).
@@ -113,6 +114,18 @@ pub struct Trainer {
     checkpoint_path: Option<PathBuf>,
     state: Vec<f32>,
     next_state: Vec<f32>,
+    /// Distance field of `reward.shaping: geodesic` (set by the caller, who
+    /// has the world).
+    shaping_field: Option<Arc<GeodesicField>>,
+}
+
+/// The distance field `cfg` asks for, if any: geodesic distance to `goal`
+/// in `world` for a disc of `robot_radius` m on a 5 cm grid.
+pub fn shaping_field(cfg: &RlConfig, world: &World, goal: [f64; 2], robot_radius: f64) -> Option<Arc<GeodesicField>> {
+    match cfg.reward.shaping {
+        Shaping::None => None,
+        Shaping::Geodesic => Some(Arc::new(GeodesicField::to_goal(world, goal, robot_radius, 0.05, None))),
+    }
 }
 
 fn dist(a: &Pose2, b: &Pose2) -> f64 {
@@ -155,6 +168,7 @@ impl Trainer {
             checkpoint_path: None,
             state: vec![0.0; dim],
             next_state: vec![0.0; dim],
+            shaping_field: None,
         })
     }
 
@@ -256,6 +270,28 @@ impl Trainer {
         }
     }
 
+    /// Sets the distance field `reward.shaping: geodesic` needs: the task's
+    /// world, its goal (see [`shaping_field`]). Not saved in checkpoints; set
+    /// it again after a resume.
+    pub fn set_shaping_field(&mut self, field: Option<Arc<GeodesicField>>) {
+        self.shaping_field = field;
+    }
+
+    /// The potential `Phi` of a pose (0 without shaping).
+    fn potential(&self, p: &Pose2) -> Result<f64, RlError> {
+        match self.cfg.reward.shaping {
+            Shaping::None => Ok(0.0),
+            Shaping::Geodesic => match &self.shaping_field {
+                Some(f) => Ok(-self.cfg.reward.shaping_weight * f.distance([p.x, p.y])),
+                None => Err(RlError::config(
+                    "reward.shaping",
+                    "geodesic",
+                    "needs the world's distance field: the trainer's caller must set it (set_shaping_field)",
+                )),
+            },
+        }
+    }
+
     fn run_episode_inner<E: RobotEnv + ?Sized>(
         &mut self,
         env: &mut E,
@@ -267,6 +303,7 @@ impl Trainer {
         let obs = env.reset(self.task.start, goal)?;
         self.logic.observe(&obs, goal, &mut self.state)?;
         let mut pose = obs.pose;
+        let mut phi = self.potential(&pose)?;
         let (mut steps, mut ret, mut path_len) = (0u32, 0.0f64, 0.0f64);
         let (mut loss_sum, mut loss_n) = (0.0f64, 0u32);
         let mut outcome = Outcome::Timeout;
@@ -289,8 +326,13 @@ impl Trainer {
             let obs = env.finish_step()?;
             let f = self.logic.observe(&obs, goal, &mut self.next_state)?;
             let j = self.logic.judge(&f, obs.collided);
-            // The agent learns from scaled rewards; the record keeps paper units.
-            let r = (j.reward * self.logic.learning_scale()) as f32;
+            // Shaping: gamma * Phi(s') - Phi(s), Phi = 0 in terminal states.
+            let next_phi = if j.terminal.is_some() { 0.0 } else { self.potential(&obs.pose)? };
+            let shaped = self.cfg.agent.gamma * next_phi - phi;
+            phi = next_phi;
+            // The agent learns from scaled rewards; the record keeps paper
+            // units and leaves the shaping out.
+            let r = ((j.reward + shaped) * self.logic.learning_scale()) as f32;
             self.agent
                 .observe(&self.state, a, r, &self.next_state, j.terminal.is_some())?;
             steps += 1;
@@ -405,6 +447,32 @@ mod tests {
         r.iter()
             .map(|r| (r.episode, r.steps, r.total_reward.to_bits(), r.outcome, r.epsilon.to_bits(), r.mean_loss.map(f64::to_bits), r.learn_steps))
             .collect()
+    }
+
+    #[test]
+    fn geodesic_shaping_changes_learning_not_the_records() {
+        let mut cfg = small_cfg(Algorithm::ProDueling);
+        cfg.reward.shaping = Shaping::Geodesic;
+        // Without the field the run says what is missing.
+        let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
+        let e = t.run(&mut small_env(), 1, &mut |_| Ok(()), None).unwrap_err();
+        assert!(e.to_string().contains("reward.shaping"), "{e}");
+
+        let open = World { name: "open".into(), models: Vec::new(), source: Default::default() };
+        let field = shaping_field(&cfg, &open, small_task().goal, 0.105).expect("geodesic asks for a field");
+        assert!(shaping_field(&small_cfg(Algorithm::ProDueling), &open, [0.0, 0.0], 0.105).is_none());
+        let mut shaped = Trainer::new(cfg, small_task()).unwrap();
+        shaped.set_shaping_field(Some(field));
+        let mut plain = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+        shaped.run(&mut small_env(), 6, &mut |_| Ok(()), None).unwrap();
+        plain.run(&mut small_env(), 6, &mut |_| Ok(()), None).unwrap();
+        // Episode 0 is pure exploration: same actions, and the record keeps
+        // the unshaped return.
+        let (a, b) = (&shaped.records()[0], &plain.records()[0]);
+        assert_eq!((a.steps, a.total_reward, a.outcome), (b.steps, b.total_reward, b.outcome));
+        // What the agent learned from differs.
+        let losses = |t: &Trainer| t.records().iter().map(|r| r.mean_loss).collect::<Vec<_>>();
+        assert_ne!(losses(&shaped), losses(&plain));
     }
 
     #[test]

@@ -199,6 +199,10 @@ pub fn run() -> anyhow::Result<()> {
     };
     let ckpt = run_dir.join("checkpoints").join("checkpoint.safetensors");
 
+    let search = ModelSearchPath::from_env(&root);
+    let world = model::load_world(&spec.world_path(&root), &search)?;
+    let robot_path = params.or_default(&params.robot, "urdf/pro_dueling_burger.urdf");
+    let robot = model::load_robot_with(&robot_path, &search)?;
     let (mut trainer, mut run) = if params.resume && ckpt.is_file() {
         let trainer = Trainer::resume(&ckpt)?;
         let done = trainer.episodes_done();
@@ -221,14 +225,12 @@ pub fn run() -> anyhow::Result<()> {
         })?;
         // The 2D map for plots and the lower bound, so the report never has
         // to parse world files.
-        let search = ModelSearchPath::from_env(&root);
-        let world = model::load_world(&spec.world_path(&root), &search)?;
-        let robot_path = params.or_default(&params.robot, "urdf/pro_dueling_burger.urdf");
-        let robot = model::load_robot_with(&robot_path, &search)?;
         run.write_world(&WorldMap2d::from_task(&world, &spec, robot.footprint_radius(), cfg.reward.goal_distance))?;
         (Trainer::new(cfg, task)?, run)
     };
     trainer.set_checkpoint_path(Some(ckpt.clone()));
+    let field = crate::rl::shaping_field(trainer.config(), &world, spec.goal, robot.footprint_radius());
+    trainer.set_shaping_field(field);
 
     let mut env = RosEnv::new(params.env.clone())?;
     env.wait_for_simulator()?;
