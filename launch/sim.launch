@@ -22,8 +22,8 @@
   <arg name="x" default="0.0" doc="Spawn x of the robot in the world, m."/>
   <arg name="y" default="0.0" doc="Spawn y of the robot in the world, m."/>
   <arg name="yaw" default="0.0" doc="Spawn heading of the robot, rad."/>
-  <arg name="goal" default=""
-       doc="Goal to draw as a grey box, as &quot;[x, y]&quot; in m (empty: none, or a spawned model named goal)."/>
+  <arg name="goal" default="none"
+       doc="Goal to draw as a grey box, as &quot;[x, y]&quot; in m (none: no goal, or a spawned model named goal)."/>
   <arg name="config" default="$(find pro_dueling)/config/sim.yaml"
        doc="YAML file with the other sim_node parameters (see src/ros/params.rs)."/>
 
@@ -53,7 +53,7 @@
       <param name="y" value="$(arg y)"/>
       <param name="yaw" value="$(arg yaw)"/>
       <param name="package_root" value="$(find pro_dueling)"/>
-      <rosparam if="$(eval arg('goal') != '')" param="goal" subst_value="true">$(arg goal)</rosparam>
+      <rosparam if="$(eval arg('goal') != 'none')" param="goal" subst_value="true">$(arg goal)</rosparam>
     </node>
 
     <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -1,10 +1,11 @@
 //! `sim_node`: Gazebo's ROS interface over [`Simulator`].
 //!
-//! Threads: rosrust calls the `cmd_vel` callback and the service handlers on
-//! its own threads; they only send an [`Event`] to the main thread, which
-//! owns the simulator and does all stepping and publishing. A service
-//! handler waits for the main thread's answer, so services see the
-//! simulator between two steps, never during one.
+//! Threads: the node's state sits behind one mutex. In lockstep the
+//! `cmd_vel` callback (a rosrust thread) steps and publishes itself: handing
+//! the command to another thread would cost one more thread wake-up per
+//! step. Service handlers lock the same mutex, so they see the simulator
+//! between two steps, never during one. The main thread paces realtime and
+//! fast mode, and refreshes the markers.
 //!
 //! # Lockstep protocol
 //!
@@ -49,36 +50,27 @@ use rosrust_msg::std_srvs::{Empty, EmptyRes};
 use rosrust_msg::tf2_msgs::TFMessage;
 use rosrust_msg::visualization_msgs::MarkerArray;
 use std::path::Path;
-use std::sync::mpsc::{self, RecvTimeoutError, Sender};
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 /// Name of the model drawn as the goal instead of as an obstacle.
 pub const GOAL_MODEL: &str = "goal";
 
-/// How long a service handler waits for the main thread.
-const SERVICE_TIMEOUT: Duration = Duration::from_secs(30);
+/// The node, shared by the main thread and rosrust's callback threads.
+type Shared = Arc<Mutex<SimNode>>;
 
-/// What the rosrust threads hand to the main thread.
-enum Event {
-    /// A `cmd_vel`: `linear.x` (m/s) and `angular.z` (rad/s) as received.
-    Command { linear: f64, angular: f64 },
-    /// A service request, run on the main thread.
-    Call(Box<dyn FnOnce(&mut SimNode) + Send>),
+/// Locks the node. A panic while it was locked (a bug) leaves the state as
+/// it was; carrying on beats taking the simulator down.
+fn lock(node: &Shared) -> MutexGuard<'_, SimNode> {
+    node.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
-/// Runs a closure on the main thread and waits for its result.
-fn call<R: Send + 'static>(
-    tx: &Sender<Event>,
-    f: impl FnOnce(&mut SimNode) -> R + Send + 'static,
-) -> Result<R, String> {
-    let (reply_tx, reply_rx) = mpsc::sync_channel(1);
-    tx.send(Event::Call(Box::new(move |node| {
-        let _ = reply_tx.send(f(node));
-    })))
-    .map_err(|_| "sim_node is shutting down".to_string())?;
-    reply_rx
-        .recv_timeout(SERVICE_TIMEOUT)
-        .map_err(|_| format!("sim_node did not answer within {SERVICE_TIMEOUT:?}"))
+/// Runs a service request on the node, then publishes what it changed.
+fn call<R>(node: &Shared, f: impl FnOnce(&mut SimNode) -> R) -> R {
+    let mut n = lock(node);
+    let r = f(&mut n);
+    n.log_error(|n| n.maybe_publish_markers());
+    r
 }
 
 struct Outlets {
@@ -148,21 +140,27 @@ pub fn run() -> Result<(), RosError> {
     }
     let world = model::load_world(&world_path, &search)?;
     let sim = Simulator::new(&robot, &world, params.sim_config())?;
-    let (tx, rx) = mpsc::channel();
-    let mut node = SimNode::new(sim, params, search)?;
-    let _ros = node.connect(&tx)?;
+    let node: Shared = Arc::new(Mutex::new(SimNode::new(sim, params, search)?));
+    let _ros = connect(&node)?;
+    let n = lock(&node);
     rosrust::ros_info!(
         "sim_node: {} in {} ({} mode{})",
         robot.source.display(),
         world.source.display(),
-        node.mode.name(),
-        if node.mode == Mode::Lockstep {
-            format!(", {} s per cmd_vel", node.control_period)
+        n.mode.name(),
+        if n.mode == Mode::Lockstep {
+            format!(", {} s per cmd_vel", n.control_period)
         } else {
             String::new()
         }
     );
-    node.run(&rx)
+    let mode = n.mode;
+    drop(n);
+    lock(&node).publish_static_tf()?;
+    match mode {
+        Mode::Lockstep => run_lockstep(&node),
+        Mode::Realtime | Mode::Fast => run_paced(&node),
+    }
 }
 
 fn private_params() -> serde_json::Value {
@@ -191,6 +189,161 @@ fn load_robot(params: &SimNodeParams, search: &ModelSearchPath) -> Result<Robot,
             reason: "no robot: set ~robot to a URDF file or robot_description to its text".into(),
         }),
     }
+}
+
+/// Subscribes to the command topic and advertises the services.
+fn connect(node: &Shared) -> Result<Connections, RosError> {
+    let (topic, mode) = {
+        let n = lock(node);
+        (n.sim.robot().diff_drive.command_topic.clone(), n.mode)
+    };
+    // Lockstep: every command is a step, keep them all; otherwise only the
+    // latest matters.
+    let queue = if mode == Mode::Lockstep { 1000 } else { 10 };
+    let shared = Arc::clone(node);
+    let subscriber = rosrust::subscribe(&topic, queue, move |t: Twist| {
+        let mut n = lock(&shared);
+        n.apply_command(t.linear.x, t.angular.z);
+        if n.mode == Mode::Lockstep && !n.paused {
+            let period = n.control_period;
+            n.sim.step(period);
+            n.log_error(|n| n.publish_observation());
+            n.log_error(|n| n.maybe_publish_markers());
+        }
+    })
+    .map_err(|e| RosError::ros("subscribe to", &topic, e))?;
+
+    let mut services = Vec::new();
+    let empty = |name: &str, f: fn(&mut SimNode)| -> Result<rosrust::Service, RosError> {
+        let shared = Arc::clone(node);
+        rosrust::service::<Empty, _>(name, move |_| {
+            call(&shared, f);
+            Ok(EmptyRes {})
+        })
+        .map_err(|e| RosError::ros("advertise", name, e))
+    };
+    services.push(empty("gazebo/reset_simulation", SimNode::reset_simulation)?);
+    services.push(empty("gazebo/reset_world", SimNode::reset_world)?);
+    services.push(empty("gazebo/pause_physics", |n| n.paused = true)?);
+    services.push(empty("gazebo/unpause_physics", |n| n.paused = false)?);
+
+    let name = "gazebo/set_model_state";
+    let shared = Arc::clone(node);
+    services.push(
+        rosrust::service::<SetModelState, _>(name, move |req| {
+            Ok(call(&shared, |n| n.set_model_state(&req.model_state)))
+        })
+        .map_err(|e| RosError::ros("advertise", name, e))?,
+    );
+    let name = "gazebo/get_model_state";
+    let shared = Arc::clone(node);
+    services.push(
+        rosrust::service::<GetModelState, _>(name, move |req| {
+            Ok(call(&shared, |n| n.get_model_state(&req.model_name, &req.relative_entity_name)))
+        })
+        .map_err(|e| RosError::ros("advertise", name, e))?,
+    );
+    let name = "gazebo/spawn_sdf_model";
+    let shared = Arc::clone(node);
+    services.push(
+        rosrust::service::<SpawnModel, _>(name, move |req| Ok(call(&shared, |n| n.spawn_sdf_model(&req))))
+            .map_err(|e| RosError::ros("advertise", name, e))?,
+    );
+    let name = "gazebo/delete_model";
+    let shared = Arc::clone(node);
+    services.push(
+        rosrust::service::<DeleteModel, _>(name, move |req| Ok(call(&shared, |n| n.delete_model(&req.model_name))))
+            .map_err(|e| RosError::ros("advertise", name, e))?,
+    );
+    Ok(Connections {
+        _subscriber: subscriber,
+        _services: services,
+    })
+}
+
+/// Lockstep: the `cmd_vel` callback does the stepping; this thread hands
+/// out the first observation and keeps the trajectory marker fresh.
+fn run_lockstep(node: &Shared) -> Result<(), RosError> {
+    lock(node).publish_observation()?;
+    while rosrust::is_ok() {
+        std::thread::sleep(Duration::from_millis(100));
+        lock(node).maybe_publish_markers()?;
+    }
+    Ok(())
+}
+
+/// Realtime (paced by `~real_time_factor`) and fast (unpaced): step from one
+/// publication to the next, in integer nanoseconds so that rates do not
+/// drift. The node is unlocked while this thread waits, so commands and
+/// services get in between.
+fn run_paced(node: &Shared) -> Result<(), RosError> {
+    let (clock_ns, odom_ns, scan_ns, pace, rtf) = {
+        let n = lock(node);
+        let period_ns = |hz: f64| ((1e9 / hz).round() as u64).max(1);
+        (
+            period_ns(n.params.clock_rate),
+            period_ns(n.sim.robot().diff_drive.update_rate.max(1e-3)),
+            n.laser.as_ref().map(|l| period_ns(l.update_rate.max(1e-3))),
+            n.mode == Mode::Realtime,
+            n.params.real_time_factor,
+        )
+    };
+    let mut anchor = (Instant::now(), lock(node).sim.time_nanos());
+    let mut next = [0u64; 3]; // clock, odom, scan
+    while rosrust::is_ok() {
+        let mut n = lock(node);
+        if n.time_jumped {
+            n.time_jumped = false;
+            let t = n.sim.time_nanos();
+            next = [t; 3];
+            anchor = (Instant::now(), t);
+        }
+        n.maybe_publish_markers()?;
+        if n.paused {
+            drop(n);
+            std::thread::sleep(Duration::from_millis(20));
+            anchor = (Instant::now(), lock(node).sim.time_nanos());
+            continue;
+        }
+
+        let t = n.sim.time_nanos();
+        let stamp = time_from_nanos(t);
+        if t >= next[0] {
+            n.publish_clock(stamp)?;
+            next[0] = t + clock_ns;
+        }
+        if t >= next[1] {
+            n.publish_odometry(stamp)?;
+            n.publish_model_states(stamp)?;
+            next[1] = t + odom_ns;
+        }
+        if let Some(scan_ns) = scan_ns {
+            if t >= next[2] {
+                n.publish_scan(stamp)?;
+                next[2] = t + scan_ns;
+            }
+        }
+        let due = next[0].min(next[1]).min(if scan_ns.is_some() { next[2] } else { u64::MAX });
+
+        if pace {
+            let wall = Duration::from_secs_f64((due - anchor.1) as f64 * 1e-9 / rtf);
+            let target = anchor.0 + wall;
+            let now = Instant::now();
+            if now > target + Duration::from_millis(500) {
+                // Far behind (slow machine, debugger): run on from here
+                // rather than race to catch up.
+                anchor = (now, t);
+            } else if target > now {
+                // Wait unlocked, in short naps so that a reset or pause is
+                // seen soon; time has not moved, so nothing is due again.
+                drop(n);
+                std::thread::sleep((target - now).min(Duration::from_millis(20)));
+                continue;
+            }
+        }
+        n.sim.step((due - t) as f64 * 1e-9);
+    }
+    Ok(())
 }
 
 /// Handles a rosrust registration must keep alive.
@@ -267,181 +420,11 @@ impl SimNode {
         })
     }
 
-    /// Subscribes to the command topic and advertises the services.
-    fn connect(&self, tx: &Sender<Event>) -> Result<Connections, RosError> {
-        let topic = self.sim.robot().diff_drive.command_topic.clone();
-        // Lockstep: every command is a step, keep them all; otherwise only
-        // the latest matters.
-        let queue = if self.mode == Mode::Lockstep { 1000 } else { 10 };
-        let cmd_tx = tx.clone();
-        let subscriber = rosrust::subscribe(&topic, queue, move |t: Twist| {
-            let _ = cmd_tx.send(Event::Command {
-                linear: t.linear.x,
-                angular: t.angular.z,
-            });
-        })
-        .map_err(|e| RosError::ros("subscribe to", &topic, e))?;
-
-        let mut services = Vec::new();
-        let empty = |name: &str, f: fn(&mut SimNode)| -> Result<rosrust::Service, RosError> {
-            let tx = tx.clone();
-            rosrust::service::<Empty, _>(name, move |_| call(&tx, f).map(|()| EmptyRes {}))
-                .map_err(|e| RosError::ros("advertise", name, e))
-        };
-        services.push(empty("gazebo/reset_simulation", SimNode::reset_simulation)?);
-        services.push(empty("gazebo/reset_world", SimNode::reset_world)?);
-        services.push(empty("gazebo/pause_physics", |n| n.paused = true)?);
-        services.push(empty("gazebo/unpause_physics", |n| n.paused = false)?);
-
-        let name = "gazebo/set_model_state";
-        let t = tx.clone();
-        services.push(
-            rosrust::service::<SetModelState, _>(name, move |req| {
-                call(&t, move |n| n.set_model_state(&req.model_state))
-            })
-            .map_err(|e| RosError::ros("advertise", name, e))?,
-        );
-        let name = "gazebo/get_model_state";
-        let t = tx.clone();
-        services.push(
-            rosrust::service::<GetModelState, _>(name, move |req| {
-                call(&t, move |n| n.get_model_state(&req.model_name, &req.relative_entity_name))
-            })
-            .map_err(|e| RosError::ros("advertise", name, e))?,
-        );
-        let name = "gazebo/spawn_sdf_model";
-        let t = tx.clone();
-        services.push(
-            rosrust::service::<SpawnModel, _>(name, move |req| call(&t, move |n| n.spawn_sdf_model(&req)))
-                .map_err(|e| RosError::ros("advertise", name, e))?,
-        );
-        let name = "gazebo/delete_model";
-        let t = tx.clone();
-        services.push(
-            rosrust::service::<DeleteModel, _>(name, move |req| call(&t, move |n| n.delete_model(&req.model_name)))
-                .map_err(|e| RosError::ros("advertise", name, e))?,
-        );
-        Ok(Connections {
-            _subscriber: subscriber,
-            _services: services,
-        })
-    }
-
-    fn run(&mut self, rx: &mpsc::Receiver<Event>) -> Result<(), RosError> {
-        self.publish_static_tf()?;
-        match self.mode {
-            Mode::Lockstep => self.run_lockstep(rx),
-            Mode::Realtime | Mode::Fast => self.run_paced(rx),
-        }
-    }
-
-    // ----- main loops -----
-
-    fn run_lockstep(&mut self, rx: &mpsc::Receiver<Event>) -> Result<(), RosError> {
-        self.publish_observation()?;
-        while rosrust::is_ok() {
-            match rx.recv_timeout(Duration::from_millis(100)) {
-                Ok(Event::Command { linear, angular }) => {
-                    self.apply_command(linear, angular);
-                    if !self.paused {
-                        self.sim.step(self.control_period);
-                        self.publish_observation()?;
-                    }
-                }
-                Ok(Event::Call(f)) => f(self),
-                Err(RecvTimeoutError::Timeout) => {}
-                Err(RecvTimeoutError::Disconnected) => break,
-            }
-            self.maybe_publish_markers()?;
-        }
-        Ok(())
-    }
-
-    /// Realtime (paced by `~real_time_factor`) and fast (unpaced): step from
-    /// one publication to the next, in integer nanoseconds so that rates do
-    /// not drift.
-    fn run_paced(&mut self, rx: &mpsc::Receiver<Event>) -> Result<(), RosError> {
-        let period_ns = |hz: f64| ((1e9 / hz).round() as u64).max(1);
-        let clock_ns = period_ns(self.params.clock_rate);
-        let odom_ns = period_ns(self.sim.robot().diff_drive.update_rate.max(1e-3));
-        let scan_ns = self.laser.as_ref().map(|l| period_ns(l.update_rate.max(1e-3)));
-        let pace = self.mode == Mode::Realtime;
-        let rtf = self.params.real_time_factor;
-
-        let mut anchor = (Instant::now(), self.sim.time_nanos());
-        let mut next = [0u64; 3]; // clock, odom, scan
-        while rosrust::is_ok() {
-            // Events first, without blocking.
-            loop {
-                match rx.try_recv() {
-                    Ok(e) => self.handle(e),
-                    Err(mpsc::TryRecvError::Empty) => break,
-                    Err(mpsc::TryRecvError::Disconnected) => return Ok(()),
-                }
-            }
-            if self.time_jumped {
-                self.time_jumped = false;
-                let t = self.sim.time_nanos();
-                next = [t; 3];
-                anchor = (Instant::now(), t);
-            }
-            self.maybe_publish_markers()?;
-            if self.paused {
-                if let Ok(e) = rx.recv_timeout(Duration::from_millis(50)) {
-                    self.handle(e);
-                }
-                anchor = (Instant::now(), self.sim.time_nanos());
-                continue;
-            }
-
-            let t = self.sim.time_nanos();
-            let stamp = time_from_nanos(t);
-            if t >= next[0] {
-                self.publish_clock(stamp)?;
-                next[0] = t + clock_ns;
-            }
-            if t >= next[1] {
-                self.publish_odometry(stamp)?;
-                self.publish_model_states(stamp)?;
-                next[1] = t + odom_ns;
-            }
-            if let Some(scan_ns) = scan_ns {
-                if t >= next[2] {
-                    self.publish_scan(stamp)?;
-                    next[2] = t + scan_ns;
-                }
-            }
-            let due = next[0].min(next[1]).min(if scan_ns.is_some() { next[2] } else { u64::MAX });
-
-            if pace {
-                let wall = Duration::from_secs_f64((due - anchor.1) as f64 * 1e-9 / rtf);
-                let target = anchor.0 + wall;
-                let now = Instant::now();
-                if now > target + Duration::from_millis(500) {
-                    // Far behind (slow machine, debugger): run on from here
-                    // rather than race to catch up.
-                    anchor = (now, t);
-                } else if target > now {
-                    match rx.recv_timeout(target - now) {
-                        Ok(e) => {
-                            // Handle it and re-plan; time has not moved.
-                            self.handle(e);
-                            continue;
-                        }
-                        Err(RecvTimeoutError::Timeout) => {}
-                        Err(RecvTimeoutError::Disconnected) => return Ok(()),
-                    }
-                }
-            }
-            self.sim.step((due - t) as f64 * 1e-9);
-        }
-        Ok(())
-    }
-
-    fn handle(&mut self, e: Event) {
-        match e {
-            Event::Command { linear, angular } => self.apply_command(linear, angular),
-            Event::Call(f) => f(self),
+    /// Logs an error of a publication made from a rosrust thread, where
+    /// there is no caller to return it to.
+    fn log_error(&mut self, f: impl FnOnce(&mut Self) -> Result<(), RosError>) {
+        if let Err(e) = f(self) {
+            rosrust::ros_err!("sim_node: {}", e);
         }
     }
 
@@ -664,9 +647,7 @@ impl SimNode {
         self.markers_dirty = true;
         self.time_jumped = true;
         if self.mode == Mode::Lockstep {
-            if let Err(e) = self.publish_observation() {
-                rosrust::ros_err!("sim_node: {}", e);
-            }
+            self.log_error(|n| n.publish_observation());
         }
     }
 
