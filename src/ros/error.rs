@@ -20,19 +20,38 @@ pub enum RosError {
     #[error("{}: {reason}", path.display())]
     File { path: PathBuf, reason: String },
     /// A robot, world or spawned model description is missing or broken
-    /// (the model layer's error names the file and element).
+    /// (the model layer's error names the file and element). Boxed, like the
+    /// two below, to keep `Result<_, RosError>` small.
     #[error(transparent)]
-    Model(#[from] crate::model::ModelError),
+    Model(Box<crate::model::ModelError>),
     /// The simulator refused a robot, world or request.
     #[error(transparent)]
-    Sim(#[from] crate::sim::SimError),
+    Sim(Box<crate::sim::SimError>),
     /// The learner refused a model file or an observation (its error names
     /// the file, or the field and value).
     #[error(transparent)]
-    Rl(#[from] crate::rl::RlError),
+    Rl(Box<crate::rl::RlError>),
     /// A message field that cannot be used (non-finite pose, bad quaternion).
     #[error("{field}: {reason}")]
     BadMessage { field: String, reason: String },
+}
+
+impl From<crate::model::ModelError> for RosError {
+    fn from(e: crate::model::ModelError) -> Self {
+        RosError::Model(Box::new(e))
+    }
+}
+
+impl From<crate::sim::SimError> for RosError {
+    fn from(e: crate::sim::SimError) -> Self {
+        RosError::Sim(Box::new(e))
+    }
+}
+
+impl From<crate::rl::RlError> for RosError {
+    fn from(e: crate::rl::RlError) -> Self {
+        RosError::Rl(Box::new(e))
+    }
 }
 
 impl RosError {

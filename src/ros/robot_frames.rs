@@ -160,7 +160,7 @@ pub(crate) mod tests {
                 update_rate: 5.0,
                 samples: 360,
                 min_angle: 0.0,
-                max_angle: 6.28319,
+                max_angle: std::f64::consts::TAU,
                 range_min: 0.12,
                 range_max: 3.5,
                 range_resolution: 0.015,
