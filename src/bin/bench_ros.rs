@@ -35,6 +35,7 @@ fn run() -> Result<()> {
         sim_time: true,
         command: (0.15, 0.75),
         ping_only: None,
+        with_odom: false,
     };
     let exe = std::env::current_exe().context("cannot find this binary")?;
     let mut sim_node = exe.with_file_name("pd_sim_node");
@@ -51,10 +52,11 @@ fn run() -> Result<()> {
             "--world" => opts.world = value(&mut args, "--world")?,
             "--robot" => opts.robot = value(&mut args, "--robot")?,
             "--no-sim-time" => opts.sim_time = false,
+            "--odom" => opts.with_odom = true,
             "--sim-node" => sim_node = value(&mut args, "--sim-node")?,
             "--ping-only" => opts.ping_only = Some(value(&mut args, "--ping-only")?),
             "-h" | "--help" => {
-                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--ping-only SAMPLES] [--sim-node FILE]");
+                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--odom] [--ping-only SAMPLES] [--sim-node FILE]");
                 return Ok(());
             }
             other => bail!("unknown argument {other:?} (try --help)"),
@@ -70,8 +72,12 @@ fn line(name: &str, t: &Timings) {
         .cpu_us_per_trip()
         .map(|(c, s)| format!("   CPU/trip: client {c:>5.1} us, server {s:>5.1} us"))
         .unwrap_or_default();
+    let switches = t
+        .switches_per_trip()
+        .map(|(c, s)| format!("   switches/trip: {c:.1} + {s:.1}"))
+        .unwrap_or_default();
     println!(
-        "  {name:<26} {:>8.0} round trips/s   p50 {:>6.0} us   p99 {:>6.0} us{cpu}",
+        "  {name:<26} {:>8.0} round trips/s   p50 {:>6.0} us   p99 {:>6.0} us{cpu}{switches}",
         t.rate(),
         t.quantile_us(0.5),
         t.quantile_us(0.99)
@@ -96,15 +102,20 @@ fn print_report(opts: &BenchOptions, r: &BenchReport) {
         );
     } else {
         println!(
-            "bench_ros: {} rounds x {} steps, scan of {} ranges, control period {:.3} s, /use_sim_time {} for the sim node",
-            opts.rounds, opts.steps, r.scan_samples, r.period, opts.sim_time
+            "bench_ros: {} rounds x {} steps, scan of {} ranges, control period {:.3} s, /use_sim_time {} for the sim node, client waits for {}",
+            opts.rounds,
+            opts.steps,
+            r.scan_samples,
+            r.period,
+            opts.sim_time,
+            if opts.with_odom { "scan and odom" } else { "scan" }
         );
     }
     for (i, p) in r.ping_pong.iter().enumerate() {
         println!("round {}:", i + 1);
         line("bare ping-pong", p);
         if let Some(l) = r.lockstep.get(i) {
-            line("lockstep cmd_vel -> scan", l);
+            line(if opts.with_odom { "lockstep -> scan + odom" } else { "lockstep cmd_vel -> scan" }, l);
         }
     }
     if r.lockstep.is_empty() {

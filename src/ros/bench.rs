@@ -5,10 +5,14 @@
 //! Processes: this one (the client, like a trainer), a `rosmaster` on a free
 //! port, the sim node in lockstep mode, and an echo process (this binary
 //! with `--echo`) that answers each `ping` (geometry_msgs/Twist, like
-//! `cmd_vel`) with a `pong` (sensor_msgs/LaserScan as large as the sim's
-//! scan, published the way the sim node publishes). Both loops are the same
-//! on the client side: publish, then block until the answer arrives, so the
-//! ratio is the share of the transport's speed that the simulator keeps.
+//! `cmd_vel`) with what the sim node publishes after a step when only this
+//! client listens: a `pong_odom` (nav_msgs/Odometry, same frame names) and a
+//! `pong` (sensor_msgs/LaserScan as large as the sim's scan), in that order,
+//! both latched as the sim node's `odom` and `scan` are in lockstep, built
+//! and sent from the subscriber callback as the sim node steps from it. Both
+//! loops are the same on the client side: publish, then block until the
+//! answer arrives (the scan, or with `--odom` the scan and the odometry), so
+//! the ratio is the share of the transport's speed that the simulator keeps.
 
 use super::error::RosError;
 use super::publish::Outlet;
@@ -42,6 +46,9 @@ pub struct BenchOptions {
     /// Measure the ping-pong only (no sim node), with pongs of this many
     /// ranges.
     pub ping_only: Option<usize>,
+    /// Also wait, each step, for the `odom` stamped like the scan, as a
+    /// trainer does (default: `cmd_vel` -> `scan` only).
+    pub with_odom: bool,
 }
 
 /// Timings of one loop.
@@ -56,6 +63,10 @@ pub struct Timings {
     /// schedstat. Unlike wall time this hardly depends on what else the
     /// machine runs.
     pub cpu_ns: Option<(u64, u64)>,
+    /// Context switches (voluntary + involuntary, all threads) meanwhile:
+    /// (client, answering process); each is a thread going to sleep or being
+    /// preempted, so this counts the thread hops a round trip costs.
+    pub switches: Option<(u64, u64)>,
 }
 
 impl Timings {
@@ -65,6 +76,7 @@ impl Timings {
             round_trips,
             total,
             cpu_ns: None,
+            switches: None,
         }
     }
 
@@ -73,6 +85,13 @@ impl Timings {
         let (c, s) = self.cpu_ns?;
         let n = self.round_trips.len().max(1) as f64;
         Some((c as f64 / n * 1e-3, s as f64 / n * 1e-3))
+    }
+
+    /// Context switches per round trip: (client, answering process).
+    pub fn switches_per_trip(&self) -> Option<(f64, f64)> {
+        let (c, s) = self.switches?;
+        let n = self.round_trips.len().max(1) as f64;
+        Some((c as f64 / n, s as f64 / n))
     }
 
     /// Round trips per second over the whole loop.
@@ -191,13 +210,35 @@ fn cpu_ns(pid: u32) -> Option<u64> {
     Some(sum)
 }
 
-/// Runs `f` and records the CPU time this process and `other` used meanwhile.
+/// Context switches of every thread of process `pid` so far
+/// (`/proc/PID/task/*/status`, voluntary plus nonvoluntary).
+fn switches(pid: u32) -> Option<u64> {
+    let mut sum = 0u64;
+    for task in std::fs::read_dir(format!("/proc/{pid}/task")).ok()?.flatten() {
+        let text = std::fs::read_to_string(task.path().join("status")).ok()?;
+        for line in text.lines() {
+            if let Some(v) = line
+                .strip_prefix("voluntary_ctxt_switches:")
+                .or_else(|| line.strip_prefix("nonvoluntary_ctxt_switches:"))
+            {
+                sum += v.trim().parse::<u64>().ok()?;
+            }
+        }
+    }
+    Some(sum)
+}
+
+/// Runs `f` and records the CPU time and context switches of this process
+/// and `other` meanwhile.
 fn with_cpu(other: u32, f: impl FnOnce() -> Result<Timings, RosError>) -> Result<Timings, RosError> {
     let me = std::process::id();
-    let before = (cpu_ns(me), cpu_ns(other));
+    let before = (cpu_ns(me), cpu_ns(other), switches(me), switches(other));
     let mut t = f()?;
     if let (Some(c0), Some(s0), Some(c1), Some(s1)) = (before.0, before.1, cpu_ns(me), cpu_ns(other)) {
         t.cpu_ns = Some((c1.saturating_sub(c0), s1.saturating_sub(s0)));
+    }
+    if let (Some(c0), Some(s0), Some(c1), Some(s1)) = (before.2, before.3, switches(me), switches(other)) {
+        t.switches = Some((c1.saturating_sub(c0), s1.saturating_sub(s0)));
     }
     Ok(t)
 }
@@ -275,7 +316,7 @@ pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchRepo
         )?),
     };
     let mut lock = match sim.as_mut() {
-        Some(s) => Some(LockstepClient::connect(s)?),
+        Some(s) => Some(LockstepClient::connect(s, opts.with_odom)?),
         None => None,
     };
     let scan_samples = lock
@@ -291,7 +332,7 @@ pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchRepo
             .args(["--echo", &scan_samples.to_string()])
             .stdout(Stdio::null()),
     )?;
-    let mut ping = PingClient::connect(&mut echo)?;
+    let mut ping = PingClient::connect(&mut echo, opts.with_odom)?;
 
     let mut report = BenchReport {
         ping_pong: Vec::new(),
@@ -314,10 +355,10 @@ pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchRepo
         }
         echo.check_alive()?;
     }
-    if let Some(lock) = &lock {
+    if let Some(lock) = lock.as_mut() {
         report.period = lock.period.unwrap_or(f64::NAN);
         report.stamp_errors = lock.stamp_errors;
-        report.final_xy = lock.last_xy;
+        report.final_xy = lock.final_position()?;
     }
     Ok(report)
 }
@@ -329,30 +370,45 @@ fn set_param(name: &str, value: bool) -> Result<(), RosError> {
         .map_err(|e| RosError::ros("set", name, e))
 }
 
+/// An answer of the echo: which ping it answers, and whether it is the
+/// odometry (else the scan).
+type Pong = (u32, bool);
+
 struct PingClient {
     publisher: rosrust::Publisher<Twist>,
-    answers: mpsc::Receiver<u32>,
-    _subscriber: rosrust::Subscriber,
+    answers: mpsc::Receiver<Pong>,
+    _subscribers: Vec<rosrust::Subscriber>,
+    with_odom: bool,
     next: u32,
 }
 
 impl PingClient {
-    fn connect(echo: &mut ChildGuard) -> Result<Self, RosError> {
+    fn connect(echo: &mut ChildGuard, with_odom: bool) -> Result<Self, RosError> {
         let (tx, answers) = mpsc::channel();
-        let subscriber = rosrust::subscribe("pong", 100, move |m: LaserScan| {
-            let _ = tx.send(m.header.seq);
+        let odom_tx = tx.clone();
+        let mut subscribers = vec![rosrust::subscribe("pong", 100, move |m: LaserScan| {
+            let _ = tx.send((m.header.seq, false));
         })
-        .map_err(|e| RosError::ros("subscribe to", "pong", e))?;
+        .map_err(|e| RosError::ros("subscribe to", "pong", e))?];
+        if with_odom {
+            subscribers.push(
+                rosrust::subscribe("pong_odom", 100, move |m: rosrust_msg::nav_msgs::Odometry| {
+                    let _ = odom_tx.send((m.header.seq, true));
+                })
+                .map_err(|e| RosError::ros("subscribe to", "pong_odom", e))?,
+            );
+        }
         let publisher = rosrust::publish::<Twist>("ping", 100)
             .map_err(|e| RosError::ros("advertise", "ping", e))?;
         wait_until("the echo process", Duration::from_secs(15), || {
             let _ = echo.check_alive();
-            publisher.subscriber_count() > 0 && subscriber.publisher_count() > 0
+            publisher.subscriber_count() > 0 && subscribers.iter().all(|s| s.publisher_count() > 0)
         })?;
         let client = Self {
             publisher,
             answers,
-            _subscriber: subscriber,
+            _subscribers: subscribers,
+            with_odom,
             next: 1,
         };
         // rosrust reports a publisher as soon as it starts connecting, so
@@ -365,7 +421,7 @@ impl PingClient {
                 .publisher
                 .send(msg)
                 .map_err(|e| RosError::ros("publish on", "ping", e))?;
-            if let Ok(0) = client.answers.recv_timeout(Duration::from_millis(100)) {
+            if let Ok((0, false)) = client.answers.recv_timeout(Duration::from_millis(100)) {
                 break;
             }
             if Instant::now() > end {
@@ -390,9 +446,18 @@ impl PingClient {
             self.publisher
                 .send(msg)
                 .map_err(|e| RosError::ros("publish on", "ping", e))?;
-            loop {
+            // Like the lockstep client: the scan, then (with odometry) the
+            // odometry of the same step, which may have come first.
+            let (mut scan, mut odom) = (false, !self.with_odom);
+            while !(scan && odom) {
                 match self.answers.recv_timeout(Duration::from_secs(5)) {
-                    Ok(got) if got == id => break,
+                    Ok((got, is_odom)) if got == id => {
+                        if is_odom {
+                            odom = true;
+                        } else {
+                            scan = true;
+                        }
+                    }
                     Ok(_) => continue,
                     Err(_) => {
                         return Err(RosError::ros(
@@ -412,13 +477,16 @@ impl PingClient {
 /// What the client keeps of one scan or odometry message.
 enum Heard {
     Scan { stamp_ns: i64, len: usize },
-    Odom { x: f64, y: f64 },
+    Odom { stamp_ns: i64, x: f64, y: f64 },
 }
 
 struct LockstepClient {
     publisher: rosrust::Publisher<Twist>,
     heard: mpsc::Receiver<Heard>,
-    _subscribers: [rosrust::Subscriber; 2],
+    _subscribers: Vec<rosrust::Subscriber>,
+    /// Subscribed to odom; each step then waits for it too.
+    with_odom: bool,
+    last_odom_ns: i64,
     last_stamp_ns: i64,
     first_scan_len: usize,
     period: Option<f64>,
@@ -428,9 +496,9 @@ struct LockstepClient {
 }
 
 impl LockstepClient {
-    fn connect(sim: &mut ChildGuard) -> Result<Self, RosError> {
+    fn connect(sim: &mut ChildGuard, with_odom: bool) -> Result<Self, RosError> {
         let (tx, heard) = mpsc::channel();
-        let tx2 = tx.clone();
+        let odom_tx = tx.clone();
         let scan = rosrust::subscribe("scan", 100, move |m: LaserScan| {
             let _ = tx.send(Heard::Scan {
                 stamp_ns: m.header.stamp.nanos(),
@@ -438,18 +506,15 @@ impl LockstepClient {
             });
         })
         .map_err(|e| RosError::ros("subscribe to", "scan", e))?;
-        let odom = rosrust::subscribe("odom", 100, move |m: rosrust_msg::nav_msgs::Odometry| {
-            let _ = tx2.send(Heard::Odom {
-                x: m.pose.pose.position.x,
-                y: m.pose.pose.position.y,
-            });
-        })
-        .map_err(|e| RosError::ros("subscribe to", "odom", e))?;
+        let mut subscribers = vec![scan];
+        if with_odom {
+            subscribers.push(subscribe_odom(odom_tx)?);
+        }
         let publisher = rosrust::publish::<Twist>("cmd_vel", 100)
             .map_err(|e| RosError::ros("advertise", "cmd_vel", e))?;
         wait_until("the sim node", Duration::from_secs(30), || {
             let _ = sim.check_alive();
-            publisher.subscriber_count() > 0 && scan.publisher_count() > 0
+            publisher.subscriber_count() > 0 && subscribers[0].publisher_count() > 0
         })?;
         let reset = rosrust::client::<rosrust_msg::std_srvs::Empty>("gazebo/reset_simulation")
             .map_err(|e| RosError::ros("connect to", "gazebo/reset_simulation", e))?;
@@ -457,7 +522,9 @@ impl LockstepClient {
             reset,
             publisher,
             heard,
-            _subscribers: [scan, odom],
+            _subscribers: subscribers,
+            with_odom,
+            last_odom_ns: -1,
             last_stamp_ns: -1,
             first_scan_len: 0,
             period: None,
@@ -487,7 +554,10 @@ impl LockstepClient {
                     return Ok((stamp_ns, len));
                 }
                 Ok(Heard::Scan { .. }) => continue,
-                Ok(Heard::Odom { x, y }) => self.last_xy = [x, y],
+                Ok(Heard::Odom { stamp_ns, x, y }) => {
+                    self.last_odom_ns = stamp_ns;
+                    self.last_xy = [x, y];
+                }
                 Err(_) => {
                     return Err(RosError::ros(
                         "hear back on",
@@ -524,46 +594,103 @@ impl LockstepClient {
             self.publisher
                 .send(cmd)
                 .map_err(|e| RosError::ros("publish on", "cmd_vel", e))?;
-            self.next_scan()?;
+            let (stamp, _) = self.next_scan()?;
+            if self.with_odom {
+                self.wait_odom(stamp)?;
+            }
             trips.push(t0.elapsed());
         }
-        let total = start.elapsed();
-        // Odometry of the last step was published before its scan; collect it.
-        while let Ok(h) = self.heard.recv_timeout(Duration::from_millis(50)) {
-            if let Heard::Odom { x, y } = h {
-                self.last_xy = [x, y];
+        Ok(Timings::new(trips, start.elapsed()))
+    }
+
+    /// Blocks until the odometry stamped `stamp_ns` (it may have come first).
+    fn wait_odom(&mut self, stamp_ns: i64) -> Result<(), RosError> {
+        while self.last_odom_ns < stamp_ns {
+            match self.heard.recv_timeout(Duration::from_secs(5)) {
+                Ok(Heard::Odom { stamp_ns, x, y }) => {
+                    self.last_odom_ns = stamp_ns;
+                    self.last_xy = [x, y];
+                }
+                Ok(Heard::Scan { .. }) => {}
+                Err(_) => return Err(RosError::ros("hear back on", "odom", "no odometry with the scan's stamp")),
             }
         }
-        Ok(Timings::new(trips, total))
+        Ok(())
+    }
+
+    /// Where odometry puts the robot now: `odom` is latched in lockstep, so a
+    /// fresh subscriber gets the latest message. (A second subscription in
+    /// the same process would share the first one's connection and get
+    /// nothing, hence the shortcut.)
+    fn final_position(&mut self) -> Result<[f64; 2], RosError> {
+        if self.with_odom {
+            return Ok(self.last_xy);
+        }
+        let (tx, rx) = mpsc::channel();
+        let _sub = subscribe_odom(tx)?;
+        match rx.recv_timeout(Duration::from_secs(5)) {
+            Ok(Heard::Odom { x, y, .. }) => Ok([x, y]),
+            _ => Err(RosError::ros("hear back on", "odom", "no latched odometry")),
+        }
     }
 }
 
-/// The echo process: answers each `ping` with a `pong` scan of `samples`
-/// ranges whose `header.seq` is the ping's `linear.x`.
+fn subscribe_odom(tx: mpsc::Sender<Heard>) -> Result<rosrust::Subscriber, RosError> {
+    rosrust::subscribe("odom", 100, move |m: rosrust_msg::nav_msgs::Odometry| {
+        let _ = tx.send(Heard::Odom {
+            stamp_ns: m.header.stamp.nanos(),
+            x: m.pose.pose.position.x,
+            y: m.pose.pose.position.y,
+        });
+    })
+    .map_err(|e| RosError::ros("subscribe to", "odom", e))
+}
+
+/// The echo process: answers each `ping` with a `pong_odom` and a `pong`
+/// scan of `samples` ranges, both with the ping's `linear.x` as `header.seq`.
 pub fn echo_main(samples: usize) -> Result<(), RosError> {
     rosrust::try_init_with_options("bench_echo", true)
         .map_err(|e| RosError::ros("connect to", "the master", e))?;
-    let mut pong = Outlet::<LaserScan>::new("pong", 100, false)?;
-    let (tx, rx) = mpsc::channel::<u32>();
-    let _sub = rosrust::subscribe("ping", 100, move |m: Twist| {
-        let _ = tx.send(m.linear.x as u32);
-    })
-    .map_err(|e| RosError::ros("subscribe to", "ping", e))?;
-    let template = LaserScan {
+    // Answered in the subscriber callback, the shortest path rosrust offers
+    // (and the one the sim node takes in lockstep).
+    // Latched, as the sim node's odom and scan are in lockstep; the same
+    // frame names, so the messages have the sim node's sizes.
+    let outlets = std::sync::Mutex::new((
+        Outlet::<rosrust_msg::nav_msgs::Odometry>::new("pong_odom", 100, true)?,
+        Outlet::<LaserScan>::new("pong", 100, true)?,
+    ));
+    let mut odom = rosrust_msg::nav_msgs::Odometry::default();
+    odom.header.frame_id = "odom".into();
+    odom.child_frame_id = "base_footprint".into();
+    let mut scan = LaserScan {
         ranges: vec![1.0; samples],
         intensities: vec![0.0; samples],
         ..Default::default()
     };
-    while rosrust::is_ok() {
-        let Ok(id) = rx.recv_timeout(Duration::from_millis(200)) else {
-            continue;
-        };
-        pong.publish_with(|_| {
-            let mut m = template.clone();
-            m.header.seq = id;
-            m
-        })?;
-    }
+    scan.header.frame_id = "base_scan".into();
+    let _sub = rosrust::subscribe("ping", 100, move |m: Twist| {
+        let mut guard = outlets.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let (odom_out, scan_out) = &mut *guard;
+        let id = m.linear.x as u32;
+        let sent = odom_out
+            .publish_with(|_| {
+                let mut msg = odom.clone();
+                msg.header.seq = id;
+                msg
+            })
+            .and_then(|_| {
+                scan_out.publish_with(|_| {
+                    let mut msg = scan.clone();
+                    msg.header.seq = id;
+                    msg
+                })
+            });
+        if let Err(e) = sent {
+            rosrust::ros_err!("bench echo: {}", e);
+        }
+    })
+    .map_err(|e| RosError::ros("subscribe to", "ping", e))?;
+    rosrust::spin();
     Ok(())
 }
 
