@@ -47,6 +47,10 @@ pub struct Outlet<T: Message> {
     topic: String,
     seq: u32,
     latched: bool,
+    /// [`wanted_by_others`](Self::wanted_by_others)'s last answer and the
+    /// subscriber count it was given for: the names are looked at (a
+    /// `Vec<String>` copy) only when the count changes, not once per step.
+    others: Option<(usize, bool)>,
 }
 
 impl<T: Message> Outlet<T> {
@@ -60,6 +64,7 @@ impl<T: Message> Outlet<T> {
             topic: topic.to_string(),
             seq: 0,
             latched,
+            others: None,
         })
     }
 
@@ -73,8 +78,22 @@ impl<T: Message> Outlet<T> {
     /// node's own name) does not count. rosrust subscribes every node with
     /// `/use_sim_time` to `/clock`, the simulator included, and the
     /// simulator does not need its own clock back.
-    pub fn wanted_by_others(&self, me: &str) -> bool {
-        self.latched || self.publisher.subscriber_names().iter().any(|n| n != me)
+    pub fn wanted_by_others(&mut self, me: &str) -> bool {
+        if self.latched {
+            return true;
+        }
+        let count = self.publisher.subscriber_count();
+        match self.others {
+            Some((c, wanted)) if c == count => wanted,
+            _ => {
+                // A subscriber that left and another that came between two
+                // calls leave the count alone; names are re-read whenever
+                // the count differs, and a stale answer lasts until then.
+                let wanted = count > 0 && self.publisher.subscriber_names().iter().any(|n| n != me);
+                self.others = Some((count, wanted));
+                wanted
+            }
+        }
     }
 
     /// Builds (with the next sequence number) and sends a message if
