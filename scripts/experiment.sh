@@ -74,7 +74,13 @@ print("x:=%s y:=%s yaw:=%s" % tuple(t["start"][:3]))' "$here/config/tasks.yaml" 
       ${episodes:+--episodes $episodes} ${config:+--config $config} ${reward:+--reward $reward} > "$dir.log" 2>&1
   fi
   [ -f "$dir/summary.json" ] || { echo "experiment: $w $a seed $s FAILED, see $dir.log" >&2; return 1; }
-  echo "experiment: $w $a seed $s: $(tail -1 "$dir.log" | cut -c1-160) ($((SECONDS - t0)) s)"
+  local last
+  if $ros; then
+    last="$(grep -a 'train_node: greedy run' "$dir.log" | tail -1 | sed 's/.*train_node: //')"
+  else
+    last="$(tail -1 "$dir.log")"
+  fi
+  echo "experiment: $w $a seed $s: ${last:0:160} ($((SECONDS - t0)) s)"
 }
 export -f run_one
 export out here bin ros episodes config reward
