@@ -67,3 +67,6 @@ actions:                       # Table I
 trainer:
   max_steps: 400               # Table II; reaching it is a timeout (truncation, bootstrapped)
   checkpoint_every: 1          # episodes between checkpoints
+  eval_every: 10               # greedy run of the task every N episodes and at the end (0: never);
+                               # model.safetensors is the network of the best one (goal, then fewest steps)
+  eval_runs: 3                 # greedy runs per evaluation (each with other laser noise); all must reach the goal

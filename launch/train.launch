@@ -24,6 +24,8 @@
   <arg name="x" default="0.0" doc="Simulator spawn x (m); episodes start at the task's start anyway."/>
   <arg name="y" default="0.0" doc="Simulator spawn y (m)."/>
   <arg name="yaw" default="0.0" doc="Simulator spawn heading (rad)."/>
+  <arg name="required" default="true"
+       doc="Stop the whole launch when training ends (false when several trainings share one launch, as in compare.launch)."/>
 
   <include file="$(find pro_dueling)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -39,7 +41,7 @@
   <group ns="$(arg ns)">
     <remap from="/clock" to="clock"/>
     <!-- required: when training ends, roslaunch stops the simulator too. -->
-    <node pkg="pro_dueling" type="train_node" name="train_node" output="screen" required="true">
+    <node pkg="pro_dueling" type="train_node" name="train_node" output="screen" required="$(arg required)">
       <param name="task" value="$(arg task)"/>
       <param name="algorithm" value="$(arg algorithm)"/>
       <param name="reward" value="$(arg reward)"/>

@@ -13,6 +13,11 @@
 //! pd_report world --out DIR TASK...         write DIR/TASK.world_2d.json and
 //!                                           DIR/TASK.png (map, bound path)
 //! common option: --options FILE.yaml        report::ReportOptions
+//! --wait (compare, table): first wait until every RUN_DIR has a
+//!   summary.json written after pd_report started (the runs of
+//!   compare.launch train meanwhile), saying every 30 s what it waits for
+//! Arguments roslaunch appends (`__name:=...`, `__log:=...`) are ignored, so
+//! the tool also runs as a node of a launch file.
 //! task options: --package DIR (default .), --robot-radius M (default: the
 //!   footprint radius of urdf/pro_dueling_burger.urdf), --goal-tolerance M
 //!   (default: reward.goal_distance of config/agent.yaml)
@@ -34,6 +39,7 @@ const USAGE: &str =
   table [--out FILE] RUN_DIR...  Markdown tables across runs
   bound WORLD_2D_JSON|TASK...    shortest collision-free path (lower bound)
   world --out DIR TASK...        write DIR/TASK.world_2d.json and DIR/TASK.png
+  --wait (compare, table)        first wait for a new summary.json in every RUN_DIR
   task options: --package DIR  --robot-radius M  --goal-tolerance M";
 
 struct Args {
@@ -44,10 +50,12 @@ struct Args {
     package: PathBuf,
     robot_radius: Option<f64>,
     goal_tolerance: Option<f64>,
+    wait: bool,
 }
 
 fn parse() -> Result<Args> {
-    let mut it = std::env::args().skip(1);
+    // roslaunch appends __name:=NAME and __log:=FILE to a node's arguments.
+    let mut it = std::env::args().skip(1).filter(|a| !(a.starts_with("__") && a.contains(":=")));
     let command = match it.next() {
         Some(c) if c == "-h" || c == "--help" => {
             println!("{USAGE}");
@@ -62,6 +70,7 @@ fn parse() -> Result<Args> {
     let mut package = PathBuf::from(".");
     let mut robot_radius = None;
     let mut goal_tolerance = None;
+    let mut wait = false;
     let number = |flag: &str, v: Option<String>| -> Result<f64> {
         let v = v.with_context(|| format!("{flag} needs a number"))?;
         v.parse::<f64>()
@@ -78,6 +87,7 @@ fn parse() -> Result<Args> {
             "--package" => package = PathBuf::from(it.next().context("--package needs a folder")?),
             "--robot-radius" => robot_radius = Some(number("--robot-radius", it.next())?),
             "--goal-tolerance" => goal_tolerance = Some(number("--goal-tolerance", it.next())?),
+            "--wait" => wait = true,
             s if s.starts_with("--") => bail!("unknown option {s}\n{USAGE}"),
             _ => paths.push(PathBuf::from(a)),
         }
@@ -93,7 +103,51 @@ fn parse() -> Result<Args> {
         package,
         robot_radius,
         goal_tolerance,
+        wait,
     })
+}
+
+/// Waits until every run directory has a `summary.json` written at or after
+/// `since` (training writes it last). Says every 30 s which runs it waits
+/// for and how many episodes they have, and warns when a run has not
+/// finished an episode for 5 minutes (its trainer may have died).
+fn wait_for_runs(paths: &[PathBuf], since: std::time::SystemTime) -> Result<()> {
+    use std::time::{Duration, Instant};
+    let fresh = |p: &PathBuf| {
+        std::fs::metadata(p.join("summary.json"))
+            .and_then(|m| m.modified())
+            .is_ok_and(|t| t >= since)
+    };
+    let rows = |p: &PathBuf| {
+        std::fs::read_to_string(p.join("episodes.csv")).map_or(0, |t| t.lines().count().saturating_sub(1))
+    };
+    let mut progress: Vec<(usize, Instant)> = paths.iter().map(|p| (rows(p), Instant::now())).collect();
+    let mut last_note = Instant::now();
+    loop {
+        let waiting: Vec<usize> = (0..paths.len()).filter(|&i| !fresh(&paths[i])).collect();
+        if waiting.is_empty() {
+            return Ok(());
+        }
+        for &i in &waiting {
+            let n = rows(&paths[i]);
+            if n != progress[i].0 {
+                progress[i] = (n, Instant::now());
+            }
+        }
+        if last_note.elapsed() >= Duration::from_secs(30) {
+            last_note = Instant::now();
+            for &i in &waiting {
+                let (n, t) = progress[i];
+                let stalled = t.elapsed() >= Duration::from_secs(300);
+                println!(
+                    "pd_report: waiting for {} ({n} episodes so far){}",
+                    paths[i].join("summary.json").display(),
+                    if stalled { ": no new episode for 5 minutes; is its train_node still running?" } else { "" }
+                );
+            }
+        }
+        std::thread::sleep(Duration::from_millis(500));
+    }
 }
 
 /// The map of a task of `PACKAGE/config/tasks.yaml`, with the robot's
@@ -193,7 +247,14 @@ fn one_line(r: &LoadedRun) -> String {
 }
 
 fn run() -> Result<()> {
+    let started = std::time::SystemTime::now();
     let args = parse()?;
+    if args.wait {
+        if !matches!(args.command.as_str(), "compare" | "table") {
+            bail!("--wait works with compare and table, not {}", args.command);
+        }
+        wait_for_runs(&args.paths, started)?;
+    }
     match args.command.as_str() {
         "summary" => {
             for r in load_all(&args)? {

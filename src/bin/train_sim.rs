@@ -31,9 +31,11 @@
 //! the same validation tasks with `navigate_node`'s `Navigator`.
 //!
 //! `train` writes the run directory train_node writes (`DIR/config.yaml`,
-//! `episodes.csv`, `model.safetensors`, `eval_path.csv` (the greedy path after
-//! training), `world_2d.json`, `summary.json`, `plots/`) and prints one line
-//! per episode. Without `--random-tasks`, the episodes are exactly those of
+//! `episodes.csv`, `evals.csv` (the greedy runs every `trainer.eval_every`
+//! episodes), `model.safetensors` (the network of the best of them),
+//! `model_last.safetensors`, `eval_path.csv` (a greedy run of
+//! `model.safetensors` after training), `world_2d.json`, `summary.json`,
+//! `plots/`) and prints one line per episode. Without `--random-tasks`, the episodes are exactly those of
 //! `train.launch` with the same seed in lockstep mode (the train rostest
 //! checks it), in less time. `drive` prints the result as the JSON `navigate_node` publishes
 //! (without the ROS-only fields).
@@ -279,6 +281,11 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     if let Some(r) = o.get("reward") {
         cfg.reward.kind = Some(serde_yaml_ng::from_str(r).map_err(|e| anyhow!("--reward {r:?} (paper or sparse): {e}"))?);
     }
+    if o.contains_key("random-tasks") {
+        // Greedy runs of the fixed task mean nothing on random tasks;
+        // --validate-every does the model selection there.
+        cfg.trainer.eval_every = 0;
+    }
     let cfg = cfg.resolved();
     let episodes: u32 = parse(o, "episodes", spec.episodes.max(1))?;
     let t = Task { start: spec.start_pose(), goal: spec.goal, max_steps: cfg.trainer.max_steps };
@@ -322,7 +329,26 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     let mut run = RunDir::create(&out, &cfg)?;
     let t0 = std::time::Instant::now();
     let mut steps = 0u64;
-    let mut on_episode = |r: &pro_dueling::rl::EpisodeRecord| {
+    let mut evals = Vec::new();
+    let mut on_episode = |p: pro_dueling::rl::Progress<'_>| {
+            let r = match p {
+                pro_dueling::rl::Progress::Episode(r) => r,
+                pro_dueling::rl::Progress::Eval { point, best } => {
+                    println!(
+                        "greedy runs after {} episodes: {}/{} reached the goal, mean {:.0} steps, {:.2} m{}",
+                        point.episode,
+                        point.goals,
+                        point.runs,
+                        point.steps,
+                        point.path_length_m,
+                        if best { " (best so far: kept)" } else { "" }
+                    );
+                    evals.push(point.clone());
+                    return run
+                        .write_evals(&report::eval_rows(&evals))
+                        .map_err(|e| pro_dueling::rl::RlError::Callback { episode: point.episode, message: e.to_string() });
+                }
+            };
             steps += u64::from(r.steps);
             println!(
                 "episode {:4} steps {:3} return {:8.1} {:9} epsilon {:.3} {:.0} steps/s",
@@ -370,14 +396,25 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
             trainer.save_model(&out.join("model_last.safetensors"))?;
             println!("model.safetensors is the network after {at} episodes (best validation); model_last.safetensors after {episodes}");
         }
-        None => trainer.save_model(&model_path)?,
+        None => {
+            // Without --validate-every: the network of the best greedy run
+            // of the task during training (trainer.eval_every), as train_node.
+            trainer.save_model(&out.join("model_last.safetensors"))?;
+            if trainer.save_best_model(&model_path)? {
+                let b = trainer.best().expect("a best run");
+                println!(
+                    "model.safetensors is the network after {} episodes (best greedy runs: mean {:.0} steps); model_last.safetensors after {episodes}",
+                    b.episode, b.steps
+                );
+            }
+        }
     }
     // The greedy path on the named task (not a random one): in the training
     // simulator, as train_node does, so both give the same path.
     let eval = if o.contains_key("random-tasks") {
         trainer.evaluate(&mut SimEnv::new(simulator(&spec, sim_seed)?, SimEnvConfig::default())?)?
     } else {
-        trainer.evaluate(&mut *env)?
+        trainer.evaluate_best(&mut *env)?
     };
     run.write_eval_path(&PathRecord::from(&eval))?;
     // The 2D map (plots, lower bound), summary.json and plots, as train_node

@@ -3,6 +3,7 @@
 
 use super::episode::{EpisodeRecord, Outcome};
 use super::path_record::PathRecord;
+use super::run_dir::EvalRow;
 use super::world_map::{Obstacle2d, WorldMap2d};
 use crate::model::{Footprint2d, TaskSpec, World};
 use crate::rl;
@@ -47,6 +48,31 @@ impl From<&rl::EpisodeRecord> for EpisodeRecord {
             success_rate_rolling: 0.0,
         }
     }
+}
+
+/// The rows of `RUN/evals.csv` for the trainer's greedy runs, `best` marking
+/// each run that beat every earlier one (as the trainer chose).
+pub fn eval_rows(evals: &[rl::EvalPoint]) -> Vec<EvalRow> {
+    let mut best: Option<&rl::EvalPoint> = None;
+    evals
+        .iter()
+        .map(|e| {
+            let is_best = e.beats(best);
+            if is_best {
+                best = Some(e);
+            }
+            EvalRow {
+                episode: e.episode,
+                runs: e.runs,
+                goals: e.goals,
+                outcome: e.outcome.into(),
+                steps: e.steps,
+                episode_return: e.total_reward,
+                path_length_m: e.path_length_m,
+                best: is_best,
+            }
+        })
+        .collect()
 }
 
 /// The trainer's greedy path starts with the start pose and adds one pose

@@ -7,6 +7,7 @@
 //! RUN/plots/*.png       figures
 //! RUN/summary.json      report::RunSummary
 //! RUN/eval_path.csv     greedy evaluation path (report::PathRecord)
+//! RUN/evals.csv         greedy runs during training (report::EvalRow)
 //! RUN/world_2d.json     report::WorldMap2d, for maps and the lower bound
 //! ```
 //!
@@ -67,6 +68,46 @@ const EPISODES: &str = "episodes.csv";
 const CONFIG: &str = "config.yaml";
 const SUMMARY: &str = "summary.json";
 const EVAL_PATH: &str = "eval_path.csv";
+const EVALS: &str = "evals.csv";
+
+/// Header of `RUN/evals.csv`.
+pub const EVALS_HEADER: &str = "episode,runs,goals,outcome,steps,return,path_length_m,best";
+
+/// One greedy run made during training (`trainer.eval_every`): a row of
+/// `RUN/evals.csv`. `best` marks the runs whose network became the kept one
+/// (the last marked row is the network in `model.safetensors`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalRow {
+    /// Training episodes finished before the evaluation.
+    pub episode: u32,
+    /// Greedy runs made, and how many reached the goal.
+    pub runs: u32,
+    pub goals: u32,
+    /// `goal` when every run reached it, else the first other outcome.
+    pub outcome: super::episode::Outcome,
+    /// Means over the runs.
+    pub steps: f64,
+    #[serde(rename = "return")]
+    pub episode_return: f64,
+    pub path_length_m: f64,
+    pub best: bool,
+}
+
+impl EvalRow {
+    fn to_csv_line(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{},{}\n",
+            self.episode,
+            self.runs,
+            self.goals,
+            self.outcome,
+            self.steps,
+            self.episode_return,
+            self.path_length_m,
+            self.best as u8
+        )
+    }
+}
 const WORLD: &str = "world_2d.json";
 const CHECKPOINTS: &str = "checkpoints";
 const PLOTS: &str = "plots";
@@ -240,6 +281,16 @@ impl RunDir {
     /// Writes `eval_path.csv` (atomically).
     pub fn write_eval_path(&self, p: &PathRecord) -> Result<(), ReportError> {
         write_atomic(&self.eval_path_csv(), p.to_csv().as_bytes())
+    }
+
+    /// Rewrites `evals.csv` with `rows` (atomically): the trainer's list is
+    /// the truth (it is checkpointed), so a resumed run writes it whole again.
+    pub fn write_evals(&self, rows: &[EvalRow]) -> Result<(), ReportError> {
+        let mut text = format!("{EVALS_HEADER}\n");
+        for r in rows {
+            text.push_str(&r.to_csv_line());
+        }
+        write_atomic(&self.root.join(EVALS), text.as_bytes())
     }
 
     /// Writes `world_2d.json` (atomically).

@@ -9,6 +9,7 @@
 //! | `online.fc1.weight`, `online.fc1.bias`, `online.fc2.*`, `online.value.*`, `online.advantage.*` (dueling) or `online.out.*` (plain) | F32 | PyTorch `nn.Linear` |
 //! | `target.*` | F32 | same |
 //! | `adam.exp_avg.*`, `adam.exp_avg_sq.*` | F32 | same (PyTorch's state names) |
+//! | `best.*` (once a greedy run reached the goal) | F32 | same: the network of `Trainer::best` |
 //! | `replay.states`, `replay.next_states` | F32 | `[capacity, state_dim]` |
 //! | `replay.actions`, `replay.terminals` | U8 | `[capacity]` |
 //! | `replay.rewards` | F32 | `[capacity]` |
@@ -18,7 +19,9 @@
 //! and, in the safetensors `__metadata__`: `format`
 //! (`pro_dueling.checkpoint.v1`), `config` (the resolved configuration as
 //! YAML) and `state` (YAML: counters, Adam step, RNG seed/stream/word
-//! position, replay position, task, episode records). YAML because its float
+//! position, replay position, task, episode records, greedy runs and the
+//! best of them). The header's keys are written sorted, so the same state
+//! gives the same bytes. YAML because its float
 //! parsing round-trips exactly (serde_json's default parser may be one ULP
 //! off). The same content is written beside it as `<name>.json` for people
 //! to read; the copy inside the safetensors file is the one that is loaded,
@@ -36,7 +39,7 @@ use super::config::RlConfig;
 use super::network::{NetworkShape, QNetwork};
 use super::replay::Replay;
 use super::task::Task;
-use super::trainer::{EpisodeRecord, Trainer};
+use super::trainer::{EpisodeRecord, EvalPoint, Trainer};
 use super::RlError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -83,6 +86,12 @@ struct CheckpointState {
     replay: ReplayMeta,
     task: Task,
     records: Vec<EpisodeRecord>,
+    /// Greedy runs during training (absent in checkpoints of older versions).
+    #[serde(default)]
+    evals: Vec<EvalPoint>,
+    /// The best of them; its network is the `best.*` tensors.
+    #[serde(default)]
+    best: Option<EvalPoint>,
 }
 
 fn ck_err(path: &Path, reason: impl Into<String>) -> RlError {
@@ -159,8 +168,56 @@ impl TensorSet {
                     .map_err(|e| ck_err(path, format!("tensor {n}: {e}")))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        safetensors::serialize(views, Some(meta)).map_err(|e| ck_err(path, e.to_string()))
+        let bytes = safetensors::serialize(views, Some(meta)).map_err(|e| ck_err(path, e.to_string()))?;
+        canonical_header(bytes).map_err(|e| ck_err(path, e))
     }
+}
+
+/// Rewrites a safetensors file's JSON header with its keys (and the keys of
+/// `__metadata__`) in sorted order. `safetensors::serialize` takes the
+/// metadata as a `HashMap`, whose iteration order changes from one process
+/// to the next; sorted keys make the same training state give the same bytes.
+/// The tensor data and its offsets are untouched (readers locate tensors by
+/// their offsets, not by the order of the header's keys).
+fn canonical_header(bytes: Vec<u8>) -> Result<Vec<u8>, String> {
+    use std::collections::BTreeMap;
+    let n = bytes
+        .get(..8)
+        .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")) as usize)
+        .ok_or("file shorter than its header length")?;
+    let header = bytes.get(8..8 + n).ok_or("header longer than the file")?;
+    let mut top: BTreeMap<String, serde_json::Value> =
+        serde_json::from_slice(header).map_err(|e| format!("header: {e}"))?;
+    let meta: Option<BTreeMap<String, String>> = top
+        .remove("__metadata__")
+        .map(serde_json::from_value)
+        .transpose()
+        .map_err(|e| format!("header __metadata__: {e}"))?;
+    let mut out = String::from("{");
+    let mut first = true;
+    let mut entry = |k: &str, v: String| {
+        if !std::mem::take(&mut first) {
+            out.push(',');
+        }
+        out.push_str(&serde_json::Value::from(k).to_string());
+        out.push(':');
+        out.push_str(&v);
+    };
+    if let Some(m) = meta {
+        entry("__metadata__", serde_json::to_string(&m).map_err(|e| e.to_string())?);
+    }
+    for (k, v) in &top {
+        entry(k, v.to_string());
+    }
+    out.push('}');
+    let mut header = out.into_bytes();
+    // safetensors aligns the data to 8 bytes by padding the header with spaces.
+    header.resize(header.len().next_multiple_of(8), b' ');
+    let mut file = Vec::with_capacity(8 + header.len() + bytes.len() - 8 - n);
+    file.extend((header.len() as u64).to_le_bytes());
+    file.extend(&header);
+    file.extend(&bytes[8 + n..]);
+    Ok(file)
 }
 
 /// A parsed safetensors file with typed accessors that name what is wrong.
@@ -269,6 +326,9 @@ pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
     ts.network("target", &shape, agent.learner.target.params());
     ts.network("adam.exp_avg", &shape, &agent.learner.adam.m);
     ts.network("adam.exp_avg_sq", &shape, &agent.learner.adam.v);
+    if let Some((_, params)) = &tr.best {
+        ts.network("best", &shape, params);
+    }
     let store = agent.replay.store();
     let (cap, dim) = (store.capacity(), store.dim());
     ts.f32("replay.states".into(), vec![cap, dim], &store.states);
@@ -306,6 +366,8 @@ pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
         },
         task: tr.task,
         records: tr.records.clone(),
+        evals: tr.evals.clone(),
+        best: tr.best.as_ref().map(|(p, _)| p.clone()),
     };
     // YAML, not JSON: serde_json's default float parser can be one ULP off,
     // and the records must survive a resume exactly.
@@ -405,14 +467,24 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
             ),
         ));
     }
-    Trainer::from_parts(cfg, state.task, agent, state.records)
+    let mut tr = Trainer::from_parts(cfg, state.task, agent, state.records)?;
+    tr.best = match state.best {
+        Some(p) => {
+            let mut params = vec![0.0f32; shape.param_count()];
+            f.network("best", &shape, &mut params)?;
+            Some((p, params))
+        }
+        None => None,
+    };
+    tr.evals = state.evals;
+    Ok(tr)
 }
 
 /// Writes the online network with its configuration (see the module docs).
-pub(crate) fn save_model(agent: &Agent, cfg: &RlConfig, path: &Path) -> Result<(), RlError> {
-    let shape = *agent.shape();
+pub(crate) fn save_model(net: &QNetwork, cfg: &RlConfig, path: &Path) -> Result<(), RlError> {
+    let shape = *net.shape();
     let mut ts = TensorSet::default();
-    ts.network("online", &shape, agent.online().params());
+    ts.network("online", &shape, net.params());
     let meta = HashMap::from([
         ("format".to_string(), MODEL_FORMAT.to_string()),
         ("config".to_string(), cfg.to_yaml()?),

@@ -11,9 +11,16 @@
 //! let task = Task { start: Pose2::new(-2.5, -2.5, 0.0), goal: [2.0, 2.0], max_steps: cfg.trainer.max_steps };
 //! let mut trainer = Trainer::new(cfg, task)?;
 //! trainer.set_checkpoint_path(Some("run/checkpoints/last.safetensors".into()));
-//! trainer.run(env, 200, &mut |rec| { println!("{rec:?}"); Ok(()) }, None)?;
-//! let eval = trainer.evaluate(env)?;
-//! trainer.save_model(std::path::Path::new("run/model.safetensors"))?;
+//! trainer.run(env, 200, &mut |p| {
+//!     match p {
+//!         Progress::Episode(rec) => println!("{rec:?}"),
+//!         Progress::Eval { point, best } => println!("greedy: {point:?} (best: {best})"),
+//!     }
+//!     Ok(())
+//! }, None)?;
+//! // The network of the best greedy run during training (trainer.eval_every).
+//! let eval = trainer.evaluate_best(env)?;
+//! trainer.save_best_model(std::path::Path::new("run/model.safetensors"))?;
 //! # let _ = eval; Ok(()) }
 //! ```
 
@@ -50,4 +57,4 @@ pub use schedule::EpsilonSchedule;
 pub use sim_env::{SimEnv, SimEnvConfig};
 pub use state::{StateBuilder, StateConfig};
 pub use task::{Task, TaskLogic};
-pub use trainer::{shaping_field, EpisodeRecord, EvalResult, RunSummary, Trainer, TrainerConfig};
+pub use trainer::{shaping_field, EpisodeRecord, EvalPoint, EvalResult, Progress, RunSummary, Trainer, TrainerConfig};

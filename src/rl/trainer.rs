@@ -9,6 +9,7 @@ use super::env::RobotEnv;
 use super::reward::{Outcome, Shaping};
 use super::task::{Task, TaskLogic};
 use super::RlError;
+use super::network::QNetwork;
 use crate::model::{GeodesicField, Pose2, World};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -27,6 +28,17 @@ pub struct TrainerConfig {
     /// killed run loses no finished episode; a checkpoint with a full replay
     /// buffer is about 1.4 MB and takes a few ms, small next to an episode).
     pub checkpoint_every: u32,
+    /// Run the greedy policy on the task every this many episodes and at the
+    /// end of the run (0: never). The network of the best of these runs
+    /// (a goal, then the fewest steps) is kept as [`Trainer::best`]: the
+    /// greedy policy of a DQN changes from one episode to the next and the
+    /// last network is often not the one that drives best. Default `10`.
+    pub eval_every: u32,
+    /// Greedy runs per evaluation (default `3`): each starts after a reset,
+    /// so it sees other laser noise, and a network counts as reaching the
+    /// goal only if every run does. One run alone selects networks that got
+    /// lucky with the noise once.
+    pub eval_runs: u32,
 }
 
 impl Default for TrainerConfig {
@@ -34,6 +46,8 @@ impl Default for TrainerConfig {
         Self {
             max_steps: 400,
             checkpoint_every: 1,
+            eval_every: 10,
+            eval_runs: 3,
         }
     }
 }
@@ -43,6 +57,9 @@ impl TrainerConfig {
     pub fn validate(&self) -> Result<(), RlError> {
         if self.max_steps == 0 {
             return Err(RlError::config("trainer.max_steps", self.max_steps, "must be > 0"));
+        }
+        if self.eval_runs == 0 {
+            return Err(RlError::config("trainer.eval_runs", self.eval_runs, "must be > 0"));
         }
         if self.checkpoint_every == 0 {
             return Err(RlError::config(
@@ -94,6 +111,50 @@ pub struct EvalResult {
     pub path_length_m: f64,
 }
 
+/// One greedy evaluation during training ([`TrainerConfig::eval_every`],
+/// [`TrainerConfig::eval_runs`] runs): a row of `RUN/evals.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalPoint {
+    /// Training episodes finished when the evaluation was made.
+    pub episode: u32,
+    /// Greedy runs made, and how many reached the goal.
+    pub runs: u32,
+    pub goals: u32,
+    /// [`Outcome::Goal`] when every run reached the goal, else the outcome
+    /// of the first run that did not.
+    pub outcome: Outcome,
+    /// Means over the runs.
+    pub steps: f64,
+    #[serde(rename = "return")]
+    pub total_reward: f64,
+    pub path_length_m: f64,
+}
+
+impl EvalPoint {
+    /// `true` when `self` drove better than `other`: every run reached the
+    /// goal and not every run of `other` did, or both and `self` took fewer
+    /// steps on average.
+    pub fn beats(&self, other: Option<&EvalPoint>) -> bool {
+        if self.outcome != Outcome::Goal {
+            return false;
+        }
+        match other {
+            None => true,
+            Some(o) => o.outcome != Outcome::Goal || self.steps < o.steps,
+        }
+    }
+}
+
+/// Something [`Trainer::run`] reports to its caller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Progress<'a> {
+    /// A training episode finished (one `episodes.csv` row).
+    Episode(&'a EpisodeRecord),
+    /// A greedy run finished; `best` when its network is the new
+    /// [`Trainer::best`].
+    Eval { point: &'a EvalPoint, best: bool },
+}
+
 /// What [`Trainer::run`] did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSummary {
@@ -117,6 +178,10 @@ pub struct Trainer {
     /// Distance field of `reward.shaping: geodesic` (set by the caller, who
     /// has the world).
     shaping_field: Option<Arc<GeodesicField>>,
+    /// Greedy runs made during training, in order.
+    pub(crate) evals: Vec<EvalPoint>,
+    /// The best of them and its online network's parameters.
+    pub(crate) best: Option<(EvalPoint, Vec<f32>)>,
 }
 
 /// The distance field `cfg` asks for, if any: geodesic distance to `goal`
@@ -169,6 +234,8 @@ impl Trainer {
             state: vec![0.0; dim],
             next_state: vec![0.0; dim],
             shaping_field: None,
+            evals: Vec::new(),
+            best: None,
         })
     }
 
@@ -191,7 +258,92 @@ impl Trainer {
 
     /// Writes the online network alone (for `navigate_node` and PyTorch).
     pub fn save_model(&self, path: &Path) -> Result<(), RlError> {
-        super::checkpoint::save_model(&self.agent, &self.cfg, path)
+        super::checkpoint::save_model(self.agent.online(), &self.cfg, path)
+    }
+
+    /// Writes the network of [`Self::best`] (the online network when no
+    /// greedy run has reached the goal yet); `true` when it was the best one.
+    pub fn save_best_model(&self, path: &Path) -> Result<bool, RlError> {
+        match &self.best {
+            Some((_, params)) => {
+                let net = QNetwork::from_params(*self.agent.shape(), params.clone())
+                    .ok_or_else(|| RlError::config("best network", params.len(), "does not fit the agent's shape"))?;
+                super::checkpoint::save_model(&net, &self.cfg, path)?;
+                Ok(true)
+            }
+            None => {
+                self.save_model(path)?;
+                Ok(false)
+            }
+        }
+    }
+
+    /// The greedy runs made during training ([`TrainerConfig::eval_every`]).
+    pub fn evals(&self) -> &[EvalPoint] {
+        &self.evals
+    }
+
+    /// The best greedy run so far (see [`EvalPoint::beats`]), whose network
+    /// [`Self::save_best_model`] writes and [`Self::evaluate_best`] drives.
+    pub fn best(&self) -> Option<&EvalPoint> {
+        self.best.as_ref().map(|(p, _)| p)
+    }
+
+    /// [`Self::evaluate`] with the network of [`Self::best`] (the online
+    /// network when there is none); the agent is left as it was.
+    pub fn evaluate_best<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<EvalResult, RlError> {
+        let Some((_, params)) = &self.best else {
+            return self.evaluate(env);
+        };
+        let mut net = QNetwork::from_params(*self.agent.shape(), params.clone())
+            .ok_or_else(|| RlError::config("best network", params.len(), "does not fit the agent's shape"))?;
+        std::mem::swap(&mut self.agent.learner.online, &mut net);
+        let result = self.evaluate(env);
+        std::mem::swap(&mut self.agent.learner.online, &mut net);
+        result
+    }
+
+    /// Greedy run due after `self.episodes_done()` episodes of a run of
+    /// `episodes`, not made yet.
+    fn eval_due(&self, episodes: u32) -> bool {
+        let every = self.cfg.trainer.eval_every;
+        let done = self.episodes_done();
+        every > 0
+            && done > 0
+            && (done % every == 0 || done >= episodes)
+            && self.evals.last().is_none_or(|e| e.episode != done)
+    }
+
+    /// Makes the greedy run of [`TrainerConfig::eval_every`] and keeps the
+    /// network if it is the best so far.
+    fn periodic_eval<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<bool, RlError> {
+        let runs = self.cfg.trainer.eval_runs.max(1);
+        let mut point = EvalPoint {
+            episode: self.episodes_done(),
+            runs,
+            goals: 0,
+            outcome: Outcome::Goal,
+            steps: 0.0,
+            total_reward: 0.0,
+            path_length_m: 0.0,
+        };
+        for _ in 0..runs {
+            let e = self.evaluate(env)?;
+            if e.outcome == Outcome::Goal {
+                point.goals += 1;
+            } else if point.outcome == Outcome::Goal {
+                point.outcome = e.outcome;
+            }
+            point.steps += f64::from(e.steps) / f64::from(runs);
+            point.total_reward += e.total_reward / f64::from(runs);
+            point.path_length_m += e.path_length_m / f64::from(runs);
+        }
+        let best = point.beats(self.best());
+        if best {
+            self.best = Some((point.clone(), self.agent.online().params().to_vec()));
+        }
+        self.evals.push(point);
+        Ok(best)
     }
 
     /// The resolved configuration.
@@ -225,24 +377,44 @@ impl Trainer {
     }
 
     /// Trains until `episodes` episodes of the run are finished (counting
-    /// those before a resume), calling `on_episode` after each and writing a
-    /// checkpoint every `trainer.checkpoint_every` episodes and at the end.
+    /// those before a resume), calling `on_progress` after each episode and
+    /// each greedy run, and writing a checkpoint every
+    /// `trainer.checkpoint_every` episodes and at the end.
     ///
     /// The callback runs before the checkpoint, so after a crash the CSV may
     /// hold rows past the checkpoint: truncate to [`Self::episodes_done`] of
     /// the resumed trainer. `stop` is polled every step; a stop mid-episode
     /// drops that episode (not recorded, no checkpoint: the last checkpoint
     /// stays consistent) and returns `stopped = true`.
+    ///
+    /// Greedy runs ([`TrainerConfig::eval_every`]) follow the checkpoint of
+    /// their episode and are checkpointed themselves; one that fails (the
+    /// environment died) is made again by the next call, before the next
+    /// training episode, so a resumed or retried run makes the same ones.
     pub fn run<E: RobotEnv + ?Sized>(
         &mut self,
         env: &mut E,
         episodes: u32,
-        on_episode: &mut dyn FnMut(&EpisodeRecord) -> Result<(), RlError>,
+        on_progress: &mut dyn FnMut(Progress<'_>) -> Result<(), RlError>,
         stop: Option<&AtomicBool>,
     ) -> Result<RunSummary, RlError> {
         let mut run = 0;
         let stopped = |s: Option<&AtomicBool>| s.is_some_and(|f| f.load(Ordering::Relaxed));
-        while self.episodes_done() < episodes {
+        loop {
+            if self.eval_due(episodes) {
+                if stopped(stop) {
+                    return Ok(RunSummary { episodes_run: run, stopped: true });
+                }
+                let best = self.periodic_eval(env)?;
+                let point = self.evals.last().expect("just pushed").clone();
+                on_progress(Progress::Eval { point: &point, best })?;
+                if let Some(p) = &self.checkpoint_path {
+                    self.save_checkpoint(p)?;
+                }
+            }
+            if self.episodes_done() >= episodes {
+                break;
+            }
             if stopped(stop) {
                 return Ok(RunSummary { episodes_run: run, stopped: true });
             }
@@ -250,7 +422,7 @@ impl Trainer {
                 return Ok(RunSummary { episodes_run: run, stopped: true });
             };
             run += 1;
-            on_episode(&rec)?;
+            on_progress(Progress::Episode(&rec))?;
             let due = self.episodes_done() % self.cfg.trainer.checkpoint_every == 0
                 || self.episodes_done() >= episodes;
             if due {
@@ -508,6 +680,111 @@ mod tests {
     }
 
     #[test]
+    fn eval_point_order() {
+        let p = |outcome, steps| {
+            let goals = if outcome == Outcome::Goal { 3 } else { 2 };
+            EvalPoint { episode: 0, runs: 3, goals, outcome, steps, total_reward: 0.0, path_length_m: 0.0 }
+        };
+        assert!(p(Outcome::Goal, 90.0).beats(None));
+        assert!(!p(Outcome::Timeout, 400.0).beats(None), "only goals in every run can be kept");
+        assert!(p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 91.0))));
+        assert!(p(Outcome::Goal, 300.0).beats(Some(&p(Outcome::Collision, 50.0))));
+        assert!(!p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 90.0))), "a tie keeps the earlier network");
+        assert!(!p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 50.0))));
+        assert!(!p(Outcome::Collision, 5.0).beats(Some(&p(Outcome::Goal, 300.0))));
+    }
+
+    #[test]
+    fn greedy_runs_keep_the_best_network_across_a_resume() {
+        let dir = temp_dir("best");
+        let path = dir.join("checkpoints/last.safetensors");
+        // A goal one step ahead: every greedy run reaches it in one step, so
+        // the first evaluation stays the best (a tie keeps the earlier
+        // network) while learning goes on changing the network.
+        let mut cfg = small_cfg(Algorithm::ProDueling);
+        cfg.trainer.eval_every = 5;
+        cfg.trainer.eval_runs = 2;
+        cfg.agent.learning_starts = 4;
+        cfg.agent.batch_size = 4;
+        let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
+        let env = || KinematicEnv::new(3.0, vec![]);
+        let mut tr = Trainer::new(cfg, task).unwrap();
+        tr.set_checkpoint_path(Some(path.clone()));
+        let mut seen = Vec::new();
+        tr.run(&mut env(), 32, &mut |p| {
+            if let Progress::Eval { point, best } = p {
+                seen.push((point.episode, best));
+            }
+            Ok(())
+        }, None)
+        .unwrap();
+        // Every 3 episodes and at the end of the run, reported and kept.
+        let at: Vec<u32> = tr.evals().iter().map(|e| e.episode).collect();
+        assert_eq!(at, vec![5, 10, 15, 20, 25, 30, 32]);
+        assert_eq!(seen.iter().map(|s| s.0).collect::<Vec<_>>(), at);
+        // The kept network is the first of the fewest-step goals.
+        let goals: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.outcome == Outcome::Goal).collect();
+        assert!(!goals.is_empty(), "the greedy policy never reached the goal: {:?}", tr.evals());
+        assert!(tr.evals().iter().all(|e| e.runs == 2 && (e.outcome == Outcome::Goal) == (e.goals == 2)));
+        let min = goals.iter().map(|e| e.steps).fold(f64::INFINITY, f64::min);
+        let first = (*goals.iter().find(|e| e.steps == min).unwrap()).clone();
+        assert_eq!((first.episode, first.steps), (5, 1.0));
+        assert_ne!(tr.agent().online().params(), &tr.best.as_ref().unwrap().1[..], "learning went on after the kept network");
+        assert_eq!(tr.best(), Some(&first));
+        assert_eq!(seen.iter().filter(|s| s.1).last().unwrap().0, first.episode);
+        // Driving the kept network again (the environment is deterministic)
+        // gives the same run; the agent itself is untouched.
+        let before = tr.agent().online().params().to_vec();
+        let again = tr.evaluate_best(&mut env()).unwrap();
+        assert_eq!((again.outcome, f64::from(again.steps)), (first.outcome, first.steps));
+        assert_eq!(tr.agent().online().params(), &before[..]);
+        // The model file holds the kept network.
+        let model = dir.join("model.safetensors");
+        assert!(tr.save_best_model(&model).unwrap());
+        let (net, _) = crate::rl::checkpoint::load_network(&model).unwrap();
+        assert_eq!(net.params(), &tr.best.as_ref().unwrap().1[..]);
+        // A resumed trainer has the same greedy runs and best network, and
+        // makes no greedy run twice.
+        let mut back = Trainer::resume(&path).unwrap();
+        assert_eq!(back.evals(), tr.evals());
+        assert_eq!(back.best, tr.best);
+        back.run(&mut env(), 32, &mut |_| Ok(()), None).unwrap();
+        assert_eq!(back.evals().len(), 7);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn the_same_state_gives_the_same_file_bytes() {
+        let dir = temp_dir("bytes");
+        let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+        tr.run(&mut small_env(), 3, &mut |_| Ok(()), None).unwrap();
+        // safetensors takes the metadata as a HashMap, whose order differs
+        // between maps; five writes would almost surely differ without the
+        // sorted header.
+        let (ck0, m0) = (dir.join("c0.safetensors"), dir.join("m0.safetensors"));
+        tr.save_checkpoint(&ck0).unwrap();
+        tr.save_model(&m0).unwrap();
+        for k in 1..5 {
+            let (ck, m) = (dir.join(format!("c{k}.safetensors")), dir.join(format!("m{k}.safetensors")));
+            tr.save_checkpoint(&ck).unwrap();
+            tr.save_model(&m).unwrap();
+            assert_eq!(std::fs::read(&ck).unwrap(), std::fs::read(&ck0).unwrap());
+            assert_eq!(std::fs::read(&m).unwrap(), std::fs::read(&m0).unwrap());
+        }
+        // Still a valid safetensors file, data aligned to 8 bytes, keys sorted.
+        let bytes = std::fs::read(&ck0).unwrap();
+        let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+        assert_eq!(n % 8, 0);
+        let header = std::str::from_utf8(&bytes[8..8 + n]).unwrap();
+        let (c, f, s) = (header.find("\"config\"").unwrap(), header.find("\"format\"").unwrap(), header.find("\"state\"").unwrap());
+        assert!(c < f && f < s, "metadata keys not sorted: {}", &header[..80]);
+        assert!(header.find("\"adam.exp_avg.fc1.bias\"").unwrap() < header.find("\"online.fc1.bias\"").unwrap());
+        let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+        assert!(st.names().contains(&"replay.states"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn model_file_loads_as_policy() {
         let dir = temp_dir("model");
         let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
@@ -633,7 +910,10 @@ mod tests {
         assert_eq!(tr.agent().counters().episodes, 2);
         // A failing callback stops the run with its error.
         let mut tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
-        let r = tr.run(&mut small_env(), 3, &mut |rec| Err(RlError::Callback { episode: rec.episode, message: "disk full".into() }), None);
+        let r = tr.run(&mut small_env(), 3, &mut |p| match p {
+            Progress::Episode(rec) => Err(RlError::Callback { episode: rec.episode, message: "disk full".into() }),
+            Progress::Eval { .. } => Ok(()),
+        }, None);
         assert!(matches!(r, Err(RlError::Callback { episode: 0, .. })));
     }
 }

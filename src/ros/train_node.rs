@@ -246,8 +246,27 @@ pub fn run() -> anyhow::Result<()> {
     let stop = Arc::new(AtomicBool::new(false));
     let t0 = Instant::now();
     let steps_before: u64 = trainer.records().iter().map(|r| u64::from(r.steps)).sum();
+    let mut evals = trainer.evals().to_vec();
     loop {
-        let mut on_episode = |r: &rl::EpisodeRecord| -> Result<(), RlError> {
+        let mut on_progress = |p: rl::Progress<'_>| -> Result<(), RlError> {
+            let r = match p {
+                rl::Progress::Episode(r) => r,
+                rl::Progress::Eval { point, best } => {
+                    evals.push(point.clone());
+                    run.write_evals(&report::eval_rows(&evals))
+                        .map_err(|e| RlError::Callback { episode: point.episode, message: e.to_string() })?;
+                    rosrust::ros_info!(
+                        "greedy runs after {} episodes: {}/{} reached the goal, mean {:.0} steps, {:.2} m{}",
+                        point.episode,
+                        point.goals,
+                        point.runs,
+                        point.steps,
+                        point.path_length_m,
+                        if best { " (best so far: kept)" } else { "" }
+                    );
+                    return Ok(());
+                }
+            };
             let row = run
                 .append_episode(report::EpisodeRecord::from(r))
                 .map_err(|e| RlError::Callback { episode: r.episode, message: e.to_string() })?;
@@ -267,7 +286,7 @@ pub fn run() -> anyhow::Result<()> {
             }
             Ok(())
         };
-        match trainer.run(&mut env, episodes, &mut on_episode, Some(&stop)) {
+        match trainer.run(&mut env, episodes, &mut on_progress, Some(&stop)) {
             Ok(summary) if summary.stopped => {
                 rosrust::ros_warn!(
                     "train_node: stopped after {} episodes; resume:=true continues from the checkpoint",
@@ -287,9 +306,22 @@ pub fn run() -> anyhow::Result<()> {
     }
     let wall = t0.elapsed().as_secs_f64();
     let steps: u64 = trainer.records().iter().map(|r| u64::from(r.steps)).sum::<u64>() - steps_before;
-    trainer.save_model(&run_dir.join("model.safetensors"))?;
+    // model.safetensors: the network of the best greedy run during training
+    // (trainer.eval_every), the one navigate.launch drives; model_last: the
+    // network after the last episode.
+    trainer.save_model(&run_dir.join("model_last.safetensors"))?;
+    if trainer.save_best_model(&run_dir.join("model.safetensors"))? {
+        rosrust::ros_info!(
+            "train_node: model.safetensors is the network after {} episodes (best greedy runs: mean {:.0} steps); model_last.safetensors after {}",
+            trainer.best().map_or(0, |b| b.episode),
+            trainer.best().map_or(0.0, |b| b.steps),
+            trainer.episodes_done()
+        );
+    } else {
+        rosrust::ros_info!("train_node: no greedy run reached the goal: model.safetensors is the last network");
+    }
     if params.evaluate {
-        let eval = trainer.evaluate(&mut env)?;
+        let eval = trainer.evaluate_best(&mut env)?;
         run.write_eval_path(&report::PathRecord::from(&eval))?;
         rosrust::ros_info!(
             "train_node: greedy run: {:?} in {} steps, {:.3} m",
