@@ -334,15 +334,7 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
             let r = match p {
                 pro_dueling::rl::Progress::Episode(r) => r,
                 pro_dueling::rl::Progress::Eval { point, best } => {
-                    println!(
-                        "greedy runs after {} episodes: {}/{} reached the goal, mean {:.0} steps, {:.2} m{}",
-                        point.episode,
-                        point.goals,
-                        point.runs,
-                        point.steps,
-                        point.path_length_m,
-                        if best { " (best so far: kept)" } else { "" }
-                    );
+                    println!("{point}{}", if best { " (best so far: kept)" } else { "" });
                     evals.push(point.clone());
                     return run
                         .write_evals(&report::eval_rows(&evals))

@@ -145,6 +145,18 @@ impl EvalPoint {
     }
 }
 
+/// The log line of an evaluation: `greedy runs after 40 episodes: 3/3
+/// reached the goal, mean 251 steps, 7.51 m`.
+impl std::fmt::Display for EvalPoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "greedy runs after {} episodes: {}/{} reached the goal, mean {:.0} steps, {:.2} m",
+            self.episode, self.goals, self.runs, self.steps, self.path_length_m
+        )
+    }
+}
+
 /// Something [`Trainer::run`] reports to its caller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Progress<'a> {
@@ -692,6 +704,10 @@ mod tests {
         assert!(!p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 90.0))), "a tie keeps the earlier network");
         assert!(!p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 50.0))));
         assert!(!p(Outcome::Collision, 5.0).beats(Some(&p(Outcome::Goal, 300.0))));
+        assert_eq!(
+            p(Outcome::Goal, 250.6).to_string(),
+            "greedy runs after 0 episodes: 3/3 reached the goal, mean 251 steps, 0.00 m"
+        );
     }
 
     #[test]

@@ -255,15 +255,7 @@ pub fn run() -> anyhow::Result<()> {
                     evals.push(point.clone());
                     run.write_evals(&report::eval_rows(&evals))
                         .map_err(|e| RlError::Callback { episode: point.episode, message: e.to_string() })?;
-                    rosrust::ros_info!(
-                        "greedy runs after {} episodes: {}/{} reached the goal, mean {:.0} steps, {:.2} m{}",
-                        point.episode,
-                        point.goals,
-                        point.runs,
-                        point.steps,
-                        point.path_length_m,
-                        if best { " (best so far: kept)" } else { "" }
-                    );
+                    rosrust::ros_info!("{}{}", point, if best { " (best so far: kept)" } else { "" });
                     return Ok(());
                 }
             };
