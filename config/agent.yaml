@@ -25,6 +25,8 @@ agent:
   learning_starts: 128         # learn once the buffer holds one batch
   learn_every: 1               # one learning step per control step
   target_update_every: 1000    # learning steps between target-network copies
+  target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
+  n_step: 1                    # n-step returns (1: one-step Q-learning, the paper's)
   double_dqn: false            # the paper has none
   replay:
     capacity: 10000            # Table II

@@ -24,6 +24,10 @@
   <arg name="yaw" default="0.0" doc="Spawn heading of the robot, rad."/>
   <arg name="goal" default="none"
        doc="Goal to draw as a grey box, as &quot;[x, y]&quot; in m (none: no goal, or a spawned model named goal)."/>
+  <arg name="required" default="true"
+       doc="Stop the whole launch when the simulator stops."/>
+  <arg name="exit_when_client_leaves" default="false"
+       doc="Exit cleanly once the cmd_vel publisher that was there has gone (train.launch: the launch ends with the trainer)."/>
   <arg name="config" default="$(find pro_dueling)/config/sim.yaml"
        doc="YAML file with the other sim_node parameters (see src/ros/params.rs)."/>
 
@@ -42,8 +46,9 @@
 
     <param name="robot_description" textfile="$(arg robot)"/>
 
-    <node pkg="pro_dueling" type="sim_node" name="sim_node" output="screen" required="true">
+    <node pkg="pro_dueling" type="sim_node" name="sim_node" output="screen" required="$(arg required)">
       <rosparam command="load" file="$(arg config)"/>
+      <param name="exit_when_client_leaves" value="$(arg exit_when_client_leaves)"/>
       <param name="mode" value="$(arg mode)"/>
       <param name="real_time_factor" value="$(arg real_time_factor)"/>
       <param name="world" value="$(arg world)"/>

@@ -24,8 +24,8 @@
   <arg name="x" default="0.0" doc="Simulator spawn x (m); episodes start at the task's start anyway."/>
   <arg name="y" default="0.0" doc="Simulator spawn y (m)."/>
   <arg name="yaw" default="0.0" doc="Simulator spawn heading (rad)."/>
-  <arg name="required" default="true"
-       doc="Stop the whole launch when training ends (false when several trainings share one launch, as in compare.launch)."/>
+  <arg name="required" default="false"
+       doc="Stop the whole launch (with roslaunch's REQUIRED-process message) when the trainer exits. By default the simulator exits cleanly after the trainer has gone, which ends the launch too."/>
 
   <include file="$(find pro_dueling)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -36,11 +36,14 @@
     <arg name="x" value="$(arg x)"/>
     <arg name="y" value="$(arg y)"/>
     <arg name="yaw" value="$(arg yaw)"/>
+    <!-- The simulator ends once its trainer has gone (the launch then ends
+         with the trainer's summary as the last node output). -->
+    <arg name="required" value="false"/>
+    <arg name="exit_when_client_leaves" value="true"/>
   </include>
 
   <group ns="$(arg ns)">
     <remap from="/clock" to="clock"/>
-    <!-- required: when training ends, roslaunch stops the simulator too. -->
     <node pkg="pro_dueling" type="train_node" name="train_node" output="screen" required="$(arg required)">
       <param name="task" value="$(arg task)"/>
       <param name="algorithm" value="$(arg algorithm)"/>

@@ -6,7 +6,7 @@
 //! `cargo run --release --bin bench_rl [-- --quick]`. Single thread:
 //! matrixmultiply is built without its `threading` feature.
 
-use pro_dueling::rl::replay::{Batch, PrioritizedReplay};
+use pro_dueling::rl::replay::{Batch, PrioritizedReplay, Transition};
 use pro_dueling::rl::{Agent, AgentConfig, Algorithm};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -141,7 +141,7 @@ fn run() -> anyhow::Result<()> {
 
     let mut per = PrioritizedReplay::new(10_000, 14, 0.6, 1e-6, None)?;
     for i in 0..10_000 {
-        per.push(&[i as f32; 14], i % 5, 0.0, &[0.0; 14], false)?;
+        per.push(&Transition::one_step(&[i as f32; 14], i % 5, 0.0, &[0.0; 14], false))?;
     }
     let mut batch = Batch::new(128, 14);
     let td: Vec<f32> = (0..128).map(|_| rng.gen_range(0.0..5.0)).collect();

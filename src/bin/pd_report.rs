@@ -2,11 +2,16 @@
 //!
 //! ```text
 //! pd_report summary RUN_DIR...              (re)write RUN/summary.json
+//! pd_report brief RUN_DIR...                the end-of-training lines of each run
 //! pd_report plot RUN_DIR...                 summary + RUN/plots/*.png per run
 //! pd_report compare --out DIR RUN_DIR...    figures across runs (per world:
 //!                                           reward, success, paths; steps.png)
 //!                                           and DIR/table.md
 //! pd_report table [--out FILE] RUN_DIR...   Markdown tables (stdout or FILE)
+//! pd_report ablation [--out FILE] LABEL=EXPERIMENT_DIR...
+//!                                           one row per variant (an
+//!                                           experiment.sh --out folder), one
+//!                                           column per world
 //! pd_report bound WORLD_2D_JSON|TASK...      shortest-path lower bound, of a
 //!                                           world_2d.json or of a task of
 //!                                           config/tasks.yaml
@@ -32,11 +37,13 @@ use pro_dueling::{model, rl};
 use std::path::PathBuf;
 
 const USAGE: &str =
-    "usage: pd_report summary|plot|compare|table|bound [--options FILE.yaml] [--out PATH] ARGS...
+    "usage: pd_report summary|brief|plot|compare|table|bound [--options FILE.yaml] [--out PATH] ARGS...
   summary RUN_DIR...             (re)write RUN/summary.json
+  brief RUN_DIR...               success, convergence, the kept network's path, where the files are
   plot RUN_DIR...                summary.json and RUN/plots/*.png for each run
   compare --out DIR RUN_DIR...   comparison figures and DIR/table.md across runs
   table [--out FILE] RUN_DIR...  Markdown tables across runs
+  ablation [--out FILE] LABEL=EXPERIMENT_DIR...  success per variant (row) and world (column)
   bound WORLD_2D_JSON|TASK...    shortest collision-free path (lower bound)
   world --out DIR TASK...        write DIR/TASK.world_2d.json and DIR/TASK.png
   --wait (compare, table)        first wait for a new summary.json in every RUN_DIR
@@ -262,6 +269,11 @@ fn run() -> Result<()> {
                 println!("{}", one_line(&r));
             }
         }
+        "brief" => {
+            for r in load_all(&args)? {
+                println!("{}", r.summary.brief(&r.root));
+            }
+        }
         "plot" => {
             for p in &args.paths {
                 let (r, pngs) =
@@ -301,6 +313,42 @@ fn run() -> Result<()> {
                 Some(f) => {
                     std::fs::write(f, table).with_context(|| format!("writing {}", f.display()))?
                 }
+                None => print!("{table}"),
+            }
+        }
+        "ablation" => {
+            // LABEL=DIR, DIR an experiment.sh --out folder: DIR/WORLD/ALG_seedS/.
+            let mut loaded = Vec::new();
+            for p in &args.paths {
+                let text = p.to_string_lossy();
+                let (label, dir) = text
+                    .split_once('=')
+                    .with_context(|| format!("ablation: expected LABEL=EXPERIMENT_DIR, got {text:?}"))?;
+                let mut runs = Vec::new();
+                for world in std::fs::read_dir(dir).with_context(|| format!("reading {dir}"))? {
+                    let world = world?.path();
+                    if !world.is_dir() {
+                        continue;
+                    }
+                    for run in std::fs::read_dir(&world).with_context(|| format!("reading {}", world.display()))? {
+                        let run = run?.path();
+                        if run.join("summary.json").is_file() {
+                            runs.push(LoadedRun::load(&run, &args.options).with_context(|| format!("loading run {}", run.display()))?.summary);
+                        }
+                    }
+                }
+                if runs.is_empty() {
+                    bail!("ablation: no finished run (DIR/WORLD/RUN/summary.json) under {dir}");
+                }
+                loaded.push((label.to_string(), runs));
+            }
+            let rows: Vec<report::AblationRow<'_>> = loaded
+                .iter()
+                .map(|(label, runs)| report::AblationRow { label: label.clone(), runs: runs.iter().collect() })
+                .collect();
+            let table = report::ablation_table(&rows);
+            match &args.out {
+                Some(f) => std::fs::write(f, table).with_context(|| format!("writing {}", f.display()))?,
                 None => print!("{table}"),
             }
         }

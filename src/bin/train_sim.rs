@@ -415,7 +415,8 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     let world = model::load_world(&spec.world_path(&root()), &search)?;
     let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
     run.write_world(&report::WorldMap2d::from_task(&world, &spec, robot.footprint_radius(), cfg.reward.goal_distance))?;
-    report::finish_run(&out, &report::ReportOptions::default())?;
+    let (loaded, _) = report::finish_run(&out, &report::ReportOptions::default())?;
+    println!("{}", loaded.summary.brief(&out));
     let goals = trainer.records().iter().rev().take(50).filter(|r| r.outcome == pro_dueling::rl::Outcome::Goal).count();
     println!(
         "trained {} on {} for {episodes} episodes (seed {seed}) in {wall:.1} s, {:.0} env steps/s; \

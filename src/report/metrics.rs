@@ -6,6 +6,12 @@
 //!   `fraction` of the `window` episodes `e, e+1, .., e+window-1` succeed
 //!   (default 90 % of 20). A window must be complete: a run that ends
 //!   before one is full has not converged there;
+//! - lowest window after convergence: the smallest success fraction of any
+//!   complete `window`-episode window (default 50) that starts at or after
+//!   the episode of convergence; a collapse after convergence shows here;
+//! - 95 % confidence interval of a mean over seeds: the percentile bootstrap
+//!   (Efron and Tibshirani 1993), 10,000 resamples with replacement from a
+//!   fixed seed, so a table is the same every time it is made;
 //! - path length: sum of the Euclidean lengths of the segments between
 //!   consecutive positions, metres;
 //! - total turning: sum over consecutive segments of the absolute change of
@@ -68,6 +74,41 @@ pub fn convergence_index(successes: &[bool], opts: ConvergenceOptions) -> Option
         }
     }
     None
+}
+
+/// The lowest success fraction of a complete `window` starting at index
+/// `from` or later; `None` when no complete window starts there.
+pub fn lowest_window_from(successes: &[bool], from: usize, window: usize) -> Option<f64> {
+    if window == 0 || from + window > successes.len() {
+        return None;
+    }
+    let mut count = successes[from..from + window].iter().filter(|&&s| s).count();
+    let mut lowest = count;
+    for start in from + 1..=successes.len() - window {
+        count -= successes[start - 1] as usize;
+        count += successes[start + window - 1] as usize;
+        lowest = lowest.min(count);
+    }
+    Some(lowest as f64 / window as f64)
+}
+
+/// Percentile-bootstrap confidence interval `(low, high)` of the mean of
+/// `values` at `level` (e.g. 0.95), from `resamples` resamples drawn with a
+/// ChaCha8 RNG seeded by `seed`. `None` for fewer than 2 finite values.
+pub fn bootstrap_mean_ci(values: &[f64], level: f64, resamples: usize, seed: u64) -> Option<(f64, f64)> {
+    use rand::{Rng, SeedableRng};
+    let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.len() < 2 || resamples == 0 {
+        return None;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut means: Vec<f64> = (0..resamples)
+        .map(|_| (0..v.len()).map(|_| v[rng.gen_range(0..v.len())]).sum::<f64>() / v.len() as f64)
+        .collect();
+    means.sort_by(f64::total_cmp);
+    let tail = (1.0 - level.clamp(0.0, 1.0)) / 2.0;
+    let at = |q: f64| means[((q * (resamples - 1) as f64).round() as usize).min(resamples - 1)];
+    Some((at(tail), at(1.0 - tail)))
 }
 
 /// Trailing moving average: element `i` is the mean of
@@ -203,6 +244,32 @@ mod tests {
 
     fn flags(s: &str) -> Vec<bool> {
         s.chars().map(|c| c == '1').collect()
+    }
+
+    #[test]
+    fn lowest_window_after_a_start() {
+        let s = flags("0011101111");
+        assert_eq!(lowest_window_from(&s, 2, 4), Some(0.75)); // 1110, 1101, 1011, 0111, 1111
+        assert_eq!(lowest_window_from(&s, 6, 4), Some(1.0));
+        assert_eq!(lowest_window_from(&s, 0, 3), Some(1.0 / 3.0)); // 001
+        assert_eq!(lowest_window_from(&s, 7, 4), None);
+        assert_eq!(lowest_window_from(&s, 0, 0), None);
+    }
+
+    #[test]
+    fn bootstrap_interval_brackets_the_mean_and_narrows_with_agreement() {
+        let v = [0.9, 1.0, 0.8, 0.95, 0.85, 1.0, 0.7, 0.9, 0.95, 1.0];
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let (lo, hi) = bootstrap_mean_ci(&v, 0.95, 10_000, 1).unwrap();
+        assert!(lo < mean && mean < hi && lo >= 0.7 && hi <= 1.0, "{lo} {mean} {hi}");
+        // Same seed, same interval; identical values, a point.
+        assert_eq!(bootstrap_mean_ci(&v, 0.95, 10_000, 1), Some((lo, hi)));
+        assert_eq!(bootstrap_mean_ci(&[0.5; 6], 0.95, 1000, 3), Some((0.5, 0.5)));
+        // A wider spread gives a wider interval.
+        let wide: Vec<f64> = v.iter().map(|x| 2.0 * x - mean).collect();
+        let (wl, wh) = bootstrap_mean_ci(&wide, 0.95, 10_000, 1).unwrap();
+        assert!(wh - wl > 1.5 * (hi - lo));
+        assert_eq!(bootstrap_mean_ci(&[1.0], 0.95, 100, 1), None);
     }
 
     #[test]

@@ -26,5 +26,5 @@ pub use convert::eval_rows;
 pub use run_dir::{read_episodes, EvalRow, RunDir, RunDirOptions, RunFiles, EVALS_HEADER};
 pub use shortest_path::{shortest_path, PlannerOptions, ShortestPath};
 pub use summary::{BoundSummary, GreedySummary, RunMeta, RunSummary};
-pub use table::{markdown_tables, steps_table};
+pub use table::{ablation_table, markdown_tables, steps_table, AblationRow};
 pub use world_map::{Obstacle2d, WorldMap2d};

@@ -250,7 +250,7 @@ mod tests {
         assert!(t.contains("### tiny"), "{t}");
         let dqn = t.lines().find(|l| l.starts_with("| DQN |")).unwrap();
         assert!(
-            dqn.starts_with("| DQN | 2 | 2/2 | 23 ± 0 | 78 ± 0 % | 2/2 |"),
+            dqn.starts_with("| DQN | 2 | 2/2 | 23 ± 0 [23, 23] | 78 ± 0 % [78, 78] | 78 % | – | 2/2 |"),
             "{dqn}"
         );
     }

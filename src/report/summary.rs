@@ -2,7 +2,7 @@
 
 use super::episode::{EpisodeRecord, Outcome};
 use super::metrics::{
-    convergence_index, smoothness, success_rate_last, ConvergenceOptions, MIN_SEGMENT_M,
+    convergence_index, lowest_window_from, smoothness, success_rate_last, ConvergenceOptions, MIN_SEGMENT_M,
 };
 use super::path_record::PathRecord;
 use super::shortest_path::ShortestPath;
@@ -136,6 +136,10 @@ pub struct RunSummary {
     pub convergence_episode: Option<u32>,
     /// The window and fraction used for `convergence_episode`.
     pub convergence: ConvergenceOptions,
+    /// Lowest success fraction of a [`LAST_N`]-episode window from the
+    /// episode of convergence on (`None` before convergence or when no full
+    /// window follows it): a collapse after convergence shows here.
+    pub lowest_window_after_convergence: Option<f64>,
     pub greedy: Option<GreedySummary>,
     pub shortest_path: Option<BoundSummary>,
     /// Why the bound is missing, when it is.
@@ -158,6 +162,7 @@ impl RunSummary {
         bound: Option<&ShortestPath>,
     ) -> Self {
         let successes: Vec<bool> = episodes.iter().map(|e| e.outcome.is_success()).collect();
+        let converged_at = convergence_index(&successes, convergence);
         let tail = &episodes[episodes.len().saturating_sub(LAST_N)..];
         let wall: f64 = episodes.iter().map(|e| e.wall_time_s).sum();
         let steps: u64 = episodes.iter().map(|e| e.steps as u64).sum();
@@ -167,9 +172,9 @@ impl RunSummary {
             success_rate_last_50: success_rate_last(&successes, LAST_N),
             mean_return_last_50: (!tail.is_empty())
                 .then(|| tail.iter().map(|e| e.episode_return).sum::<f64>() / tail.len() as f64),
-            convergence_episode: convergence_index(&successes, convergence)
-                .map(|i| episodes[i].episode),
+            convergence_episode: converged_at.map(|i| episodes[i].episode),
             convergence,
+            lowest_window_after_convergence: converged_at.and_then(|i| lowest_window_from(&successes, i, LAST_N)),
             greedy: eval.map(GreedySummary::of),
             shortest_path: bound.map(BoundSummary::from),
             shortest_path_error: None,
@@ -177,6 +182,58 @@ impl RunSummary {
             env_steps: steps,
             env_steps_per_s: (wall > 0.0).then(|| steps as f64 / wall),
         }
+    }
+}
+
+impl RunSummary {
+    /// The few lines a user reads at the end of a training run (train_node,
+    /// `pd_train_sim train`, `scripts/main.sh`): success, convergence, the
+    /// kept network's greedy path against the paper's, and where the files
+    /// are. `run_dir` is the run directory.
+    pub fn brief(&self, run_dir: &std::path::Path) -> String {
+        let m = &self.meta;
+        let mut out = format!(
+            "Training finished: {} on {}, seed {}, {} episodes.\n",
+            super::paper::algorithm_label(&m.algorithm),
+            if m.world.is_empty() { "(unnamed world)" } else { &m.world },
+            m.seed.map_or_else(|| "-".into(), |s| s.to_string()),
+            self.episodes
+        );
+        let pct = |x: f64| format!("{:.0} %", 100.0 * x);
+        out += &format!(
+            "  success over the last {LAST_N} episodes: {}\n",
+            self.success_rate_last_50.map_or_else(|| "-".into(), pct)
+        );
+        let (w, f) = (self.convergence.window, self.convergence.fraction);
+        out += &match self.convergence_episode {
+            Some(e) => format!(
+                "  converged at episode {e} ({:.0} % of the next {w} reached the goal){}\n",
+                100.0 * f,
+                super::paper::paper_world(&m.world)
+                    .and_then(|p| p.pro_dueling_converges_after)
+                    .map_or_else(String::new, |c| format!("; the paper's Pro-Dueling: about {c}"))
+            ),
+            None => format!("  did not converge (no {w} episodes in a row with {:.0} % goals)\n", 100.0 * f),
+        };
+        let paper = super::paper::paper_steps(&m.world, &m.algorithm).map_or_else(String::new, |p| format!("; paper: {p} steps"));
+        let bound = self.shortest_path.as_ref().map_or_else(String::new, |b| {
+            format!("; shortest possible: {} steps, {:.2} m", b.min_steps, b.lower_m)
+        });
+        out += &match &self.greedy {
+            Some(g) => format!(
+                "  kept network (model.safetensors), greedy: {} in {} steps, {:.2} m{paper}{bound}\n",
+                g.outcome.map_or("?", |o| o.as_str()),
+                g.steps,
+                g.metres
+            ),
+            None => "  kept network: no greedy run recorded\n".into(),
+        };
+        out += &format!(
+            "  plots: {}; summary: {}",
+            run_dir.join("plots").display(),
+            run_dir.join("summary.json").display()
+        );
+        out
     }
 }
 
@@ -235,6 +292,28 @@ mod tests {
         );
         // 18 of 20 first reached by the window 29..=48 (episodes 31..48 win)
         assert_eq!(s.convergence_episode, Some(29));
+        // no complete 50-episode window starts at index 28 of 60
+        assert_eq!(s.lowest_window_after_convergence, None);
+        // 100 more episodes with a dip of 20 failures after the first 30:
+        // the worst window after convergence holds 30 of 50
+        let mut long = eps.clone();
+        long.extend((61..=160).map(|i| ep(i, if (91..=110).contains(&i) { Outcome::Timeout } else { Outcome::Goal }, 0.0)));
+        let l = RunSummary::compute(RunMeta::default(), &long, ConvergenceOptions::default(), None, None);
+        assert_eq!(l.convergence_episode, Some(29));
+        assert_eq!(l.lowest_window_after_convergence, Some(0.6));
+        let brief = RunSummary {
+            meta: RunMeta { world: "mixed1".into(), algorithm: "pro_dueling".into(), seed: Some(3) },
+            ..l
+        }
+        .brief(std::path::Path::new("/runs/x"));
+        for want in [
+            "Pro-Dueling DQN on mixed1, seed 3, 160 episodes",
+            "success over the last 50 episodes: 100 %",
+            "converged at episode 29 (90 % of the next 20 reached the goal); the paper's Pro-Dueling: about 380",
+            "plots: /runs/x/plots; summary: /runs/x/summary.json",
+        ] {
+            assert!(brief.contains(want), "{want:?} not in\n{brief}");
+        }
         let g = s.greedy.unwrap();
         assert_eq!((g.steps, g.metres), (2, 7.0));
         assert!((g.total_turning_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);

@@ -2,9 +2,9 @@
 //! mean +- sample sd over seeds, next to the paper's numbers and the lower
 //! bound, plus a steps-per-world table (Fig. 16 as numbers).
 
-use super::metrics::MeanSd;
+use super::metrics::{bootstrap_mean_ci, MeanSd};
 use super::paper::{
-    algorithm_label, algorithm_order, paper_metres, paper_steps, paper_world, world_order,
+    algorithm_label, algorithm_order, paper_steps, paper_world, world_order,
 };
 use super::summary::RunSummary;
 use std::collections::BTreeMap;
@@ -30,6 +30,25 @@ fn cell(values: &[f64], decimals: usize) -> String {
         .unwrap_or_else(|| "–".into())
 }
 
+/// Seed of the bootstrap resampling, fixed so that a table is the same
+/// every time it is made.
+const BOOTSTRAP_SEED: u64 = 2024;
+const BOOTSTRAP_RESAMPLES: usize = 10_000;
+
+/// `" [lo, hi]"`: the 95 % percentile-bootstrap interval of the mean
+/// (empty for fewer than 2 values).
+fn ci(values: &[f64], decimals: usize) -> String {
+    match bootstrap_mean_ci(values, 0.95, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED) {
+        Some((lo, hi)) => format!(" [{lo:.decimals$}, {hi:.decimals$}]"),
+        None => String::new(),
+    }
+}
+
+/// `"m ± s [lo, hi]"`: [`cell`] with [`ci`].
+fn cell_ci(values: &[f64], decimals: usize) -> String {
+    format!("{}{}", cell(values, decimals), ci(values, decimals))
+}
+
 fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
     v.map(|x| x.to_string()).unwrap_or_else(|| "–".into())
 }
@@ -47,9 +66,9 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
         let _ = writeln!(out, "### {title}\n");
         let _ = writeln!(
             out,
-            "| algorithm | seeds | converged | convergence episode | success, last 50 | greedy reached goal | greedy steps | paper steps | greedy metres | paper metres | turning (rad/m) | wall time (s) | env steps/s |"
+            "| algorithm | seeds | converged | convergence episode [95 % CI] | success, last 50 [95 % CI] | worst seed | lowest 50-episode window after convergence | greedy reached goal | greedy steps | paper steps | steps / lower bound | greedy metres | turning (rad/m) | wall time (s) | env steps/s |"
         );
-        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for ((_, alg), runs) in algs {
             let n = runs.len();
             let conv: Vec<f64> = runs
@@ -76,20 +95,32 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
             let succ_cell = if succ.is_empty() {
                 "–".into()
             } else {
-                format!("{} %", cell(&succ, 0))
+                format!("{} %{}", cell(&succ, 0), ci(&succ, 0))
+            };
+            let worst = succ.iter().copied().reduce(f64::min).map(|w| format!("{w:.0} %")).unwrap_or_else(|| "–".into());
+            // Over the seeds that converged; the worst of them.
+            let lowest = runs
+                .iter()
+                .filter_map(|r| r.lowest_window_after_convergence)
+                .reduce(f64::min)
+                .map(|w| format!("{:.0} %", 100.0 * w))
+                .unwrap_or_else(|| "–".into());
+            let min_steps = runs.iter().find_map(|r| r.shortest_path.as_ref()).map(|b| b.min_steps);
+            let ratio = match (MeanSd::of(&steps), min_steps) {
+                (Some(m), Some(b)) if b > 0 => format!("{:.2}", m.mean / b as f64),
+                _ => "–".into(),
             };
             let _ = writeln!(
                 out,
-                "| {} | {n} | {}/{n} | {} | {} | {}/{evaluated} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {n} | {}/{n} | {} | {} | {worst} | {lowest} | {}/{evaluated} | {} | {} | {ratio} | {} | {} | {} | {} |",
                 algorithm_label(alg),
                 conv.len(),
-                cell(&conv, 0),
+                cell_ci(&conv, 0),
                 succ_cell,
                 reached.len(),
                 cell(&steps, 0),
                 opt(paper_steps(world, alg)),
                 cell(&metres, 2),
-                opt(paper_metres(world, alg)),
                 cell(&turning, 2),
                 cell(&wall, 1),
                 cell(&sps, 0),
@@ -155,7 +186,7 @@ pub fn markdown_tables(summaries: &[RunSummary]) -> String {
         }
         let _ = writeln!(
             out,
-            "\nConvergence: first episode from which >= {:.0} % of the next {} succeed, mean over the seeds that converged. Greedy steps, metres and turning: mean ± sd over the seeds whose greedy path reached the goal.\n",
+            "\nConvergence: first episode from which >= {:.0} % of the next {} succeed, mean over the seeds that converged. Success: mean ± sd over the seeds, with the 95 % percentile-bootstrap interval of the mean in brackets; worst seed: the lowest; lowest window: the fewest successes in any 50 consecutive episodes from a seed's convergence on, worst seed. Greedy steps, metres and turning: mean ± sd over the seeds whose greedy path reached the goal; steps / lower bound: their mean over the bound's control steps.\n",
             all.first().map(|r| r.convergence.fraction * 100.0).unwrap_or(90.0),
             all.first().map(|r| r.convergence.window).unwrap_or(20),
         );
@@ -215,6 +246,52 @@ pub fn steps_table(summaries: &[RunSummary]) -> String {
             .find_map(|r| r.shortest_path.as_ref())
             .map(|b| b.min_steps);
         let _ = writeln!(out, " {} |", opt(lb));
+    }
+    out
+}
+
+/// One row of an ablation table: a label and the runs of that variant.
+pub struct AblationRow<'a> {
+    pub label: String,
+    pub runs: Vec<&'a RunSummary>,
+}
+
+/// The ablation table: one row per variant, one column per world, each cell
+/// the success over the last 50 training episodes (mean ± sd over the
+/// seeds), the worst seed, and how many seeds converged.
+pub fn ablation_table(rows: &[AblationRow<'_>]) -> String {
+    let mut worlds: Vec<(usize, String)> = rows
+        .iter()
+        .flat_map(|r| r.runs.iter().map(|s| world_order(&s.meta.world)))
+        .collect();
+    worlds.sort();
+    worlds.dedup();
+    let mut out = String::from("| variant | seeds |");
+    for (_, w) in &worlds {
+        let _ = write!(out, " {w} |");
+    }
+    out.push_str("\n|---|---|");
+    for _ in &worlds {
+        out.push_str("---|");
+    }
+    out.push('\n');
+    for row in rows {
+        let mut seeds: Vec<u64> = row.runs.iter().filter_map(|r| r.meta.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        let _ = write!(out, "| {} | {} |", row.label, seeds.len());
+        for (_, w) in &worlds {
+            let runs: Vec<&&RunSummary> = row.runs.iter().filter(|r| &r.meta.world == w).collect();
+            let succ: Vec<f64> = runs.iter().filter_map(|r| r.success_rate_last_50).map(|x| 100.0 * x).collect();
+            if succ.is_empty() {
+                out.push_str(" – |");
+                continue;
+            }
+            let worst = succ.iter().copied().fold(f64::INFINITY, f64::min);
+            let conv = runs.iter().filter(|r| r.convergence_episode.is_some()).count();
+            let _ = write!(out, " {} % (worst {worst:.0} %, {conv}/{} conv.) |", cell(&succ, 0), runs.len());
+        }
+        out.push('\n');
     }
     out
 }
@@ -284,12 +361,12 @@ mod tests {
             .find(|l| l.starts_with("| Pro-Dueling DQN"))
             .unwrap();
         assert!(
-            pd.contains("| 3 | 3/3 | 110 ± 10 | 90 ± 10 % | 2/3 | 240 ± 14 | 235 |"),
+            pd.contains("| 3 | 3/3 | 110 ± 10 [100, 120] | 90 ± 10 % [80, 100] | 80 % | – | 2/3 | 240 ± 14 | 235 | 1.24 |"),
             "{pd}"
         );
         let dqn = t.lines().find(|l| l.starts_with("| DQN")).unwrap();
         assert!(
-            dqn.contains("| 1 | 0/1 | – | 90 % | 1/1 | 300 | 283 |"),
+            dqn.contains("| 1 | 0/1 | – | 90 % | 90 % | – | 1/1 | 300 | 283 | 1.55 |"),
             "{dqn}"
         );
         assert!(t.find("| Pro-Dueling DQN").unwrap() < t.find("| DQN").unwrap());
@@ -304,6 +381,14 @@ mod tests {
         bad.push(run("discrete", "dqn", 2, None, 150, true));
         assert!(markdown_tables(&bad)
             .contains("**Check:** greedy paths shorter than the lower bound (dqn seed 2)"));
+        let ab = ablation_table(&[
+            AblationRow { label: "all".into(), runs: s.iter().collect() },
+            AblationRow { label: "dqn only".into(), runs: s.iter().filter(|r| r.meta.algorithm == "dqn").collect() },
+        ]);
+        assert!(ab.starts_with("| variant | seeds | discrete |\n|---|---|---|\n"), "{ab}");
+        // seeds 0, 1, 1, 2 -> 3 distinct; success 80, 90, 100, 90 (seed 0 is 80 %)
+        assert!(ab.contains("| all | 3 | 90 ± 8 % (worst 80 %, 3/4 conv.) |"), "{ab}");
+        assert!(ab.contains("| dqn only | 1 | 90 % (worst 90 %, 0/1 conv.) |"), "{ab}");
         let st = steps_table(&s);
         assert!(
             st.contains("| discrete | 240 ± 14 | 235 | 300 | 283 | 194 |"),

@@ -19,7 +19,7 @@
 
 use super::learner::{LearnStats, Learner, LearnerConfig, LossKind};
 use super::network::{AdamConfig, Aggregation, Head, NetworkShape, QNetwork, SingleScratch};
-use super::replay::{Batch, Replay, ReplayConfig};
+use super::replay::{Batch, Replay, ReplayConfig, Transition};
 use super::reward::RewardKind;
 use super::schedule::EpsilonSchedule;
 use super::RlError;
@@ -105,6 +105,17 @@ pub struct AgentConfig {
     /// converged in every run, 200 in none, 500 with relapses; ROBOTIS uses
     /// 2000.
     pub target_update_every: u64,
+    /// Target-network update weight: every `target_update_every` learning
+    /// steps the target becomes `tau * online + (1 - tau) * target`
+    /// (default: `1.0`, a hard copy as in Mnih et al. 2015; below 1 is
+    /// Polyak averaging as in stable-baselines3's `tau`).
+    pub target_tau: f64,
+    /// Steps summed into each learning target (default: `1`, one-step
+    /// Q-learning as in the paper): with `n > 1` a transition stores
+    /// `r_t + gamma r_{t+1} + ... + gamma^(n-1) r_{t+n-1}` and bootstraps from
+    /// `s_{t+n}` with `gamma^n` (Sutton 1988; Hessel et al. 2018 found n = 3
+    /// best in Rainbow). Shorter at the end of an episode.
+    pub n_step: usize,
     /// Double-DQN targets (van Hasselt et al. 2016) (default: `false`; the
     /// paper has none).
     pub double_dqn: bool,
@@ -129,6 +140,8 @@ impl Default for AgentConfig {
             learning_starts: 128,
             learn_every: 1,
             target_update_every: 1000,
+            target_tau: 1.0,
+            n_step: 1,
             double_dqn: false,
             replay: ReplayConfig::default(),
             exploration: EpsilonSchedule::default(),
@@ -157,6 +170,12 @@ impl AgentConfig {
                 self.target_update_every,
                 "must be > 0",
             ));
+        }
+        if !(self.target_tau.is_finite() && self.target_tau > 0.0 && self.target_tau <= 1.0) {
+            return Err(RlError::config("agent.target_tau", self.target_tau, "must be in (0, 1]"));
+        }
+        if !(1..=MAX_N_STEP).contains(&self.n_step) {
+            return Err(RlError::config("agent.n_step", self.n_step, "must be in 1..=32 (MAX_N_STEP)"));
         }
         if !(self.huber_delta.is_finite() && self.huber_delta > 0.0) {
             return Err(RlError::config("agent.huber_delta", self.huber_delta, "must be > 0"));
@@ -198,6 +217,90 @@ impl AgentConfig {
     }
 }
 
+/// Largest `agent.n_step`.
+pub const MAX_N_STEP: usize = 32;
+
+/// The steps of the current episode whose n-step transition is not complete
+/// yet, oldest first (a ring of at most `n` entries, allocated once).
+#[derive(Debug, Clone)]
+struct NStepQueue {
+    n: usize,
+    dim: usize,
+    states: Vec<f32>,
+    actions: Vec<usize>,
+    rewards: Vec<f32>,
+    head: usize,
+    len: usize,
+    /// The newest next state (the bootstrap state of every pending entry
+    /// when the episode is cut off by a timeout).
+    last_next: Vec<f32>,
+}
+
+impl NStepQueue {
+    fn new(n: usize, dim: usize) -> Self {
+        Self {
+            n,
+            dim,
+            states: vec![0.0; n * dim],
+            actions: vec![0; n],
+            rewards: vec![0.0; n],
+            head: 0,
+            len: 0,
+            last_next: vec![0.0; dim],
+        }
+    }
+
+    fn push(&mut self, state: &[f32], action: usize, reward: f32, next_state: &[f32]) {
+        let i = (self.head + self.len) % self.n;
+        self.states[i * self.dim..(i + 1) * self.dim].copy_from_slice(state);
+        self.actions[i] = action;
+        self.rewards[i] = reward;
+        self.len += 1;
+        self.last_next.copy_from_slice(next_state);
+    }
+
+    /// Stores the oldest pending step as a transition to `next` (the state
+    /// after the newest pending step) and drops it.
+    fn emit_front(&mut self, replay: &mut Replay, gamma: f64, next: &[f32], terminal: bool) -> Result<(), RlError> {
+        let mut ret = 0.0f64;
+        let mut discount = 1.0f64;
+        for k in 0..self.len {
+            ret += discount * self.rewards[(self.head + k) % self.n] as f64;
+            discount *= gamma;
+        }
+        let h = self.head;
+        replay.push(&Transition {
+            state: &self.states[h * self.dim..(h + 1) * self.dim],
+            action: self.actions[h],
+            reward: ret as f32,
+            next_state: next,
+            terminal,
+            horizon: self.len as u8,
+        })?;
+        self.head = (self.head + 1) % self.n;
+        self.len -= 1;
+        Ok(())
+    }
+
+    /// Stores every pending step (episode end).
+    fn flush(&mut self, replay: &mut Replay, gamma: f64, terminal: bool) -> Result<(), RlError> {
+        let next = std::mem::take(&mut self.last_next);
+        let r = (|| {
+            while self.len > 0 {
+                self.emit_front(replay, gamma, &next, terminal)?;
+            }
+            Ok(())
+        })();
+        self.last_next = next;
+        r
+    }
+
+    fn clear(&mut self) {
+        self.head = 0;
+        self.len = 0;
+    }
+}
+
 /// Counters that define where an agent is in its training.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Counters {
@@ -218,6 +321,8 @@ pub struct Agent {
     batch: Batch,
     single: SingleScratch,
     q: Vec<f32>,
+    /// Pending steps for n-step returns (`None` when `n_step` is 1).
+    nstep: Option<NStepQueue>,
     pub(crate) rng: ChaCha8Rng,
     pub(crate) counters: Counters,
 }
@@ -255,6 +360,7 @@ impl Agent {
             batch: Batch::new(cfg.batch_size, shape.input),
             single: SingleScratch::new(&shape),
             q: vec![0.0; shape.actions],
+            nstep: (cfg.n_step > 1).then(|| NStepQueue::new(cfg.n_step, shape.input)),
             rng,
             counters: Counters::default(),
             cfg,
@@ -347,7 +453,9 @@ impl Agent {
 
     /// Stores a transition. `terminal` is true for goal and collision only; a
     /// timeout is a truncation and must be stored with `terminal = false` so
-    /// that the target bootstraps from `next_state`.
+    /// that the target bootstraps from `next_state`. With `n_step > 1` the
+    /// step waits until its n-step return is known (n steps later, or the
+    /// episode's end: a terminal step or [`Self::end_episode`]).
     pub fn observe(
         &mut self,
         state: &[f32],
@@ -365,7 +473,25 @@ impl Agent {
         if !reward.is_finite() {
             return Err(RlError::config("reward", reward, "must be finite"));
         }
-        self.replay.push(state, action, reward, next_state, terminal)?;
+        if state.len() != self.shape().input || next_state.len() != self.shape().input {
+            self.check_state(state)?;
+            return Err(RlError::Dimension {
+                what: "next state",
+                expected: self.shape().input,
+                got: next_state.len(),
+            });
+        }
+        match self.nstep.as_mut() {
+            None => self.replay.push(&Transition::one_step(state, action, reward, next_state, terminal))?,
+            Some(q) => {
+                q.push(state, action, reward, next_state);
+                if terminal {
+                    q.flush(&mut self.replay, self.cfg.gamma, true)?;
+                } else if q.len == q.n {
+                    q.emit_front(&mut self.replay, self.cfg.gamma, next_state, false)?;
+                }
+            }
+        }
         self.counters.env_steps += 1;
         Ok(())
     }
@@ -395,14 +521,32 @@ impl Agent {
         self.replay
             .update_priorities(&self.batch.indices, self.learner.td_abs())?;
         if self.counters.learn_steps % self.cfg.target_update_every == 0 {
-            self.learner.sync_target();
+            if self.cfg.target_tau >= 1.0 {
+                self.learner.sync_target();
+            } else {
+                self.learner.soft_update_target(self.cfg.target_tau as f32);
+            }
         }
         Ok(Some(stats))
     }
 
-    /// Marks the end of an episode (advances a per-episode epsilon schedule).
-    pub fn end_episode(&mut self) {
+    /// Marks the end of an episode: stores the n-step transitions still
+    /// pending (a timeout: they bootstrap from the last state) and advances a
+    /// per-episode epsilon schedule.
+    pub fn end_episode(&mut self) -> Result<(), RlError> {
+        if let Some(q) = self.nstep.as_mut() {
+            q.flush(&mut self.replay, self.cfg.gamma, false)?;
+        }
         self.counters.episodes += 1;
+        Ok(())
+    }
+
+    /// Drops the steps of an episode that was given up (not finished, not
+    /// counted), so that none of them is joined to the next episode's.
+    pub fn abandon_episode(&mut self) {
+        if let Some(q) = self.nstep.as_mut() {
+            q.clear();
+        }
     }
 }
 
@@ -456,6 +600,89 @@ mod tests {
         assert_eq!(a.online().params(), a.target().params());
     }
 
+    /// Stored transitions in slot order: (state[0], action, reward, next[0], terminal, horizon).
+    fn stored(a: &Agent) -> Vec<(f32, u8, f32, f32, u8, u8)> {
+        let st = a.replay().store();
+        (0..st.len())
+            .map(|i| (st.states[i * st.dim()], st.actions[i], st.rewards[i], st.next_states[i * st.dim()], st.terminals[i], st.horizons[i]))
+            .collect()
+    }
+
+    #[test]
+    fn n_step_returns_sum_discounted_rewards_and_shorten_at_the_end() {
+        let cfg = AgentConfig { n_step: 3, gamma: 0.5, ..small(Algorithm::ProDueling) };
+        let mut a = Agent::new(cfg, 1, 2).unwrap();
+        // A timeout after 5 steps: states 0..=5, rewards 1..=5.
+        for k in 0..5 {
+            a.observe(&[k as f32], k % 2, (k + 1) as f32, &[(k + 1) as f32], false).unwrap();
+            assert_eq!(a.replay().len(), k.saturating_sub(1), "a step waits for its n-step return");
+        }
+        a.end_episode().unwrap();
+        assert_eq!(
+            stored(&a),
+            vec![
+                (0.0, 0, 1.0 + 0.5 * 2.0 + 0.25 * 3.0, 3.0, 0, 3),
+                (1.0, 1, 2.0 + 0.5 * 3.0 + 0.25 * 4.0, 4.0, 0, 3),
+                (2.0, 0, 3.0 + 0.5 * 4.0 + 0.25 * 5.0, 5.0, 0, 3),
+                // Cut off by the timeout: shorter, bootstrapped from the last state.
+                (3.0, 1, 4.0 + 0.5 * 5.0, 5.0, 0, 2),
+                (4.0, 0, 5.0, 5.0, 0, 1),
+            ]
+        );
+        assert_eq!(a.counters().env_steps, 5);
+        // A collision at the third step: every pending step is terminal.
+        let mut b = Agent::new(AgentConfig { n_step: 3, gamma: 0.5, ..small(Algorithm::Dqn) }, 1, 2).unwrap();
+        b.observe(&[0.0], 0, 1.0, &[1.0], false).unwrap();
+        b.observe(&[1.0], 0, 2.0, &[2.0], false).unwrap();
+        b.observe(&[2.0], 1, -4.0, &[3.0], true).unwrap();
+        b.end_episode().unwrap();
+        assert_eq!(
+            stored(&b),
+            vec![
+                (0.0, 0, 1.0 + 0.5 * 2.0 - 0.25 * 4.0, 3.0, 1, 3),
+                (1.0, 0, 2.0 - 0.5 * 4.0, 3.0, 1, 2),
+                (2.0, 1, -4.0, 3.0, 1, 1),
+            ]
+        );
+        // A given-up episode leaves nothing behind for the next one.
+        b.observe(&[7.0], 0, 1.0, &[8.0], false).unwrap();
+        b.abandon_episode();
+        b.end_episode().unwrap();
+        assert_eq!(b.replay().len(), 3);
+    }
+
+    #[test]
+    fn one_step_is_n_step_one() {
+        let mut a = Agent::new(small(Algorithm::Dqn), 1, 2).unwrap();
+        a.observe(&[0.0], 1, 2.0, &[1.0], false).unwrap();
+        a.end_episode().unwrap();
+        assert_eq!(stored(&a), vec![(0.0, 1, 2.0, 1.0, 0, 1)]);
+    }
+
+    #[test]
+    fn soft_target_updates_move_part_way() {
+        let cfg = AgentConfig { target_tau: 0.25, target_update_every: 1, ..small(Algorithm::Dqn) };
+        let mut a = Agent::new(cfg, 3, 2).unwrap();
+        let s = [0.1f32, 0.2, 0.3];
+        for k in 0..8 {
+            a.observe(&s, k % 2, 1.0, &s, false).unwrap();
+        }
+        let before = a.target().params().to_vec();
+        a.learn().unwrap().unwrap();
+        let (online, target) = (a.online().params(), a.target().params());
+        for i in 0..before.len() {
+            let want = before[i] + 0.25 * (online[i] - before[i]);
+            assert!((target[i] - want).abs() <= 1e-6 * (1.0 + want.abs()), "param {i}: {} vs {want}", target[i]);
+        }
+        assert_ne!(online, target);
+        for bad in [0.0, 1.5, f64::NAN] {
+            assert!(Agent::new(AgentConfig { target_tau: bad, ..Default::default() }, 3, 2).is_err(), "tau {bad}");
+        }
+        for bad in [0, MAX_N_STEP + 1] {
+            assert!(Agent::new(AgentConfig { n_step: bad, ..Default::default() }, 3, 2).is_err(), "n {bad}");
+        }
+    }
+
     #[test]
     fn bad_inputs_are_errors() {
         let mut a = Agent::new(small(Algorithm::Dqn), 3, 2).unwrap();
@@ -478,7 +705,7 @@ mod tests {
                 a.observe(&s, act, (act as f32) - 1.0, &s, k % 10 == 9).unwrap();
                 a.learn().unwrap();
                 if k % 10 == 9 {
-                    a.end_episode();
+                    a.end_episode().unwrap();
                 }
             }
             (acts, a.online().params().to_vec())
@@ -533,7 +760,7 @@ mod tests {
                     break;
                 }
             }
-            agent.end_episode();
+            agent.end_episode().unwrap();
         }
         for s in 0..9 {
             assert_eq!(agent.greedy(&one_hot(s)).unwrap(), 1, "{algorithm:?}: state {s}, Q = {:?}", agent.q_values(&one_hot(s)).unwrap());

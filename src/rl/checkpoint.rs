@@ -13,6 +13,7 @@
 //! | `replay.states`, `replay.next_states` | F32 | `[capacity, state_dim]` |
 //! | `replay.actions`, `replay.terminals` | U8 | `[capacity]` |
 //! | `replay.rewards` | F32 | `[capacity]` |
+//! | `replay.horizons` | U8 | `[capacity]` (steps to the bootstrap state; absent in files before n-step returns: all 1) |
 //! | `replay.priorities` (prioritized only) | F64 | `[capacity]` (SumTree leaves, `p^alpha`) |
 //! | `replay.priority_set` (prioritized only) | U8 | `[capacity]` |
 //!
@@ -263,6 +264,10 @@ impl<'a> Loaded<'a> {
         Ok(t.data())
     }
 
+    fn has(&self, name: &str) -> bool {
+        self.st.tensor(name).is_ok()
+    }
+
     fn f32_into(&self, name: &str, shape: &[usize], out: &mut [f32]) -> Result<(), RlError> {
         let data = self.raw(name, Dtype::F32, shape)?;
         for (o, c) in out.iter_mut().zip(data.chunks_exact(4)) {
@@ -336,6 +341,7 @@ pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
     ts.u8("replay.actions".into(), vec![cap], store.actions.clone());
     ts.f32("replay.rewards".into(), vec![cap], &store.rewards);
     ts.u8("replay.terminals".into(), vec![cap], store.terminals.clone());
+    ts.u8("replay.horizons".into(), vec![cap], store.horizons.clone());
     let max_priority = match &agent.replay {
         Replay::Prioritized(p) => {
             ts.f64("replay.priorities".into(), vec![cap], p.tree.leaves());
@@ -447,6 +453,14 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
         f.u8_into("replay.actions", &[cap], &mut store.actions)?;
         f.f32_into("replay.rewards", &[cap], &mut store.rewards)?;
         f.u8_into("replay.terminals", &[cap], &mut store.terminals)?;
+        if f.has("replay.horizons") {
+            f.u8_into("replay.horizons", &[cap], &mut store.horizons)?;
+            if let Some(i) = store.horizons.iter().position(|&h| h == 0) {
+                return Err(ck_err(f.path, format!("tensor `replay.horizons` has 0 at slot {i} (horizons are >= 1)")));
+            }
+        } else {
+            store.horizons.fill(1);
+        }
         store.set_position(meta.len, meta.head)?;
     }
     if let Replay::Prioritized(p) = &mut agent.replay {

@@ -51,6 +51,9 @@ pub struct Learner {
     /// Online network on s' (double DQN only).
     ws_next_online: Option<Workspace>,
     grads: Vec<f32>,
+    /// `gamma^h` for horizons `h` = 0..=255 (n-step transitions bootstrap
+    /// with `gamma^horizon`; entry 1 is exactly `gamma as f32`).
+    discounts: Vec<f32>,
     targets: Vec<f32>,
     /// |TD error| of the last batch, for the priority update.
     td_abs: Vec<f32>,
@@ -78,6 +81,7 @@ impl Learner {
             ws_next: Workspace::new(&shape, batch_size),
             ws_next_online: cfg.double_dqn.then(|| Workspace::new(&shape, batch_size)),
             grads: vec![0.0; n],
+            discounts: (0..=u8::MAX as i32).map(|h| cfg.gamma.powi(h) as f32).collect(),
             targets: vec![0.0; batch_size],
             td_abs: vec![0.0; batch_size],
             online,
@@ -115,7 +119,16 @@ impl Learner {
         self.target.copy_from(&self.online);
     }
 
-    /// TD targets `y = r + gamma (1 - terminal) Q_target(s', a*)`, with
+    /// Polyak averaging: `target <- tau * online + (1 - tau) * target`.
+    pub fn soft_update_target(&mut self, tau: f32) {
+        let online = self.online.params();
+        for (t, &o) in self.target.params_mut().iter_mut().zip(online) {
+            *t += tau * (o - *t);
+        }
+    }
+
+    /// TD targets `y = r + gamma^h (1 - terminal) Q_target(s', a*)` (`h` the
+    /// transition's horizon, 1 without n-step returns), with
     /// `a* = argmax Q_target(s')` or, for double DQN, `argmax Q_online(s')`.
     fn compute_targets(&mut self, b: &Batch) {
         let m = b.size();
@@ -124,13 +137,13 @@ impl Learner {
         if let Some(wso) = self.ws_next_online.as_mut() {
             self.online.forward(&b.next_states, m, wso);
         }
-        let gamma = self.cfg.gamma as f32;
         for i in 0..m {
             let qt = &self.ws_next.q[i * a..(i + 1) * a];
             let next = match &self.ws_next_online {
                 Some(wso) => qt[argmax(&wso.q[i * a..(i + 1) * a])],
                 None => qt[argmax(qt)],
             };
+            let gamma = self.discounts[b.horizons[i] as usize];
             self.targets[i] = b.rewards[i] + gamma * (1.0 - b.terminals[i]) * next;
         }
     }
@@ -326,7 +339,9 @@ mod tests {
         };
         let online = QNetwork::new(shape, &mut rng);
         let target = QNetwork::new(shape, &mut rng);
-        let b = random_batch(&mut rng, 6, 2, 3);
+        let mut b = random_batch(&mut rng, 6, 2, 3);
+        // n-step transitions bootstrap with gamma^horizon.
+        b.horizons.copy_from_slice(&[1, 2, 3, 1, 4, 2]);
         for double in [false, true] {
             let mut l = Learner::new(cfg(double), online.clone(), 6);
             l.target = target.clone();
@@ -342,7 +357,8 @@ mod tests {
                 } else {
                     argmax(&qt.iter().map(|&v| v as f32).collect::<Vec<_>>())
                 };
-                let expect = b.rewards[i] as f64 + 0.5 * (1.0 - b.terminals[i] as f64) * qt[pick];
+                let discount = 0.5f64.powi(b.horizons[i] as i32);
+                let expect = b.rewards[i] as f64 + discount * (1.0 - b.terminals[i] as f64) * qt[pick];
                 assert!((l.targets[i] as f64 - expect).abs() < 1e-5, "double {double}, row {i}");
             }
         }

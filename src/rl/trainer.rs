@@ -483,6 +483,9 @@ impl Trainer {
     ) -> Result<Option<EpisodeRecord>, RlError> {
         let t0 = Instant::now();
         let goal = self.task.goal;
+        // Steps of an episode given up before (a dead simulator, a stop) are
+        // not joined to this one's n-step returns.
+        self.agent.abandon_episode();
         let epsilon = self.agent.epsilon();
         let obs = env.reset(self.task.start, goal)?;
         self.logic.observe(&obs, goal, &mut self.state)?;
@@ -529,7 +532,7 @@ impl Trainer {
                 break;
             }
         }
-        self.agent.end_episode();
+        self.agent.end_episode()?;
         let wall = t0.elapsed().as_secs_f64();
         let rec = EpisodeRecord {
             episode: self.records.len() as u32,

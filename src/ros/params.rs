@@ -81,6 +81,12 @@ pub struct SimNodeParams {
     /// empty = the source folder the node was built from; launch files set
     /// it to `$(find pro_dueling)`).
     pub package_root: String,
+    /// Exit (status 0) once the command topic has had a publisher and the
+    /// last one has gone (default: `false`). `train.launch` sets it, so that
+    /// the launch ends with the trainer and its summary, without a
+    /// "REQUIRED process has died" error; a trainer killed without
+    /// unregistering (`kill -9`) leaves the simulator running.
+    pub exit_when_client_leaves: bool,
     /// Simulator options (`~sim/physics_rate_hz`, `~sim/laser_noise`,
     /// `~sim/odom_noise/...`, `~sim/max_linear`, ...; default:
     /// [`SimConfig::default`]). Its `seed` and `spawn` are overridden by
@@ -108,6 +114,7 @@ impl Default for SimNodeParams {
             trajectory_max_points: 10_000,
             marker_rate: 2.0,
             package_root: String::new(),
+            exit_when_client_leaves: false,
             sim: SimConfig::default(),
         }
     }

@@ -141,7 +141,7 @@ pub fn run() -> Result<(), RosError> {
     let world = model::load_world(&world_path, &search)?;
     let sim = Simulator::new(&robot, &world, params.sim_config())?;
     let node: Shared = Arc::new(Mutex::new(SimNode::new(sim, params, search)?));
-    let _ros = connect(&node)?;
+    let ros = connect(&node)?;
     let n = lock(&node);
     rosrust::ros_info!(
         "sim_node: {} in {} ({} mode{})",
@@ -155,11 +155,46 @@ pub fn run() -> Result<(), RosError> {
         }
     );
     let mode = n.mode;
+    let mut watch = ClientWatch::new(n.params.exit_when_client_leaves);
     drop(n);
     lock(&node).publish_static_tf()?;
+    let mut client_left = || watch.client_left(ros.subscriber.publisher_count());
     match mode {
-        Mode::Lockstep => run_lockstep(&node),
-        Mode::Realtime | Mode::Fast => run_paced(&node),
+        Mode::Lockstep => run_lockstep(&node, &mut client_left)?,
+        Mode::Realtime | Mode::Fast => run_paced(&node, &mut client_left)?,
+    }
+    if watch.left {
+        rosrust::ros_info!("sim_node: the last cmd_vel publisher has gone (~exit_when_client_leaves): exiting");
+    }
+    Ok(())
+}
+
+/// `~exit_when_client_leaves`: remembers whether the command topic ever had
+/// a publisher, and says when it has none any more.
+#[derive(Debug, Default)]
+struct ClientWatch {
+    enabled: bool,
+    seen: bool,
+    left: bool,
+}
+
+impl ClientWatch {
+    fn new(enabled: bool) -> Self {
+        Self { enabled, ..Default::default() }
+    }
+
+    /// Called with the current publisher count; `true` once the last
+    /// publisher has gone after one was there.
+    fn client_left(&mut self, publishers: usize) -> bool {
+        if !self.enabled {
+            return false;
+        }
+        if publishers > 0 {
+            self.seen = true;
+        } else if self.seen {
+            self.left = true;
+        }
+        self.left
     }
 }
 
@@ -256,16 +291,16 @@ fn connect(node: &Shared) -> Result<Connections, RosError> {
             .map_err(|e| RosError::ros("advertise", name, e))?,
     );
     Ok(Connections {
-        _subscriber: subscriber,
+        subscriber,
         _services: services,
     })
 }
 
 /// Lockstep: the `cmd_vel` callback does the stepping; this thread hands
 /// out the first observation and keeps the trajectory marker fresh.
-fn run_lockstep(node: &Shared) -> Result<(), RosError> {
+fn run_lockstep(node: &Shared, client_left: &mut dyn FnMut() -> bool) -> Result<(), RosError> {
     lock(node).publish_observation()?;
-    while rosrust::is_ok() {
+    while rosrust::is_ok() && !client_left() {
         std::thread::sleep(Duration::from_millis(100));
         lock(node).maybe_publish_markers()?;
     }
@@ -276,7 +311,7 @@ fn run_lockstep(node: &Shared) -> Result<(), RosError> {
 /// publication to the next, in integer nanoseconds so that rates do not
 /// drift. The node is unlocked while this thread waits, so commands and
 /// services get in between.
-fn run_paced(node: &Shared) -> Result<(), RosError> {
+fn run_paced(node: &Shared, client_left: &mut dyn FnMut() -> bool) -> Result<(), RosError> {
     let (clock_ns, odom_ns, scan_ns, pace, rtf) = {
         let n = lock(node);
         let period_ns = |hz: f64| ((1e9 / hz).round() as u64).max(1);
@@ -290,7 +325,14 @@ fn run_paced(node: &Shared) -> Result<(), RosError> {
     };
     let mut anchor = (Instant::now(), lock(node).sim.time_nanos());
     let mut next = [0u64; 3]; // clock, odom, scan
+    let mut checked = Instant::now();
     while rosrust::is_ok() {
+        if checked.elapsed() >= Duration::from_millis(100) {
+            checked = Instant::now();
+            if client_left() {
+                break;
+            }
+        }
         let mut n = lock(node);
         if n.time_jumped {
             n.time_jumped = false;
@@ -348,7 +390,7 @@ fn run_paced(node: &Shared) -> Result<(), RosError> {
 
 /// Handles a rosrust registration must keep alive.
 pub struct Connections {
-    _subscriber: rosrust::Subscriber,
+    subscriber: rosrust::Subscriber,
     _services: Vec<rosrust::Service>,
 }
 
@@ -821,5 +863,22 @@ fn suppressed(n: u64) -> String {
         String::new()
     } else {
         format!(" ({n} more since the last warning)")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ClientWatch;
+
+    #[test]
+    fn client_watch_fires_only_after_a_client_came_and_went() {
+        let mut w = ClientWatch::new(true);
+        assert!(!w.client_left(0), "nobody has come yet");
+        assert!(!w.client_left(1));
+        assert!(!w.client_left(2));
+        assert!(w.client_left(0));
+        assert!(w.client_left(1), "once gone, the node exits");
+        let mut off = ClientWatch::new(false);
+        assert!(!off.client_left(1) && !off.client_left(0));
     }
 }

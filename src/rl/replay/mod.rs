@@ -7,7 +7,7 @@ pub mod sum_tree;
 pub mod uniform;
 
 pub use prioritized::PrioritizedReplay;
-pub use storage::{Batch, TransitionStore};
+pub use storage::{Batch, Transition, TransitionStore};
 pub use sum_tree::SumTree;
 pub use uniform::UniformReplay;
 
@@ -137,17 +137,10 @@ impl Replay {
     }
 
     /// Stores a transition.
-    pub fn push(
-        &mut self,
-        state: &[f32],
-        action: usize,
-        reward: f32,
-        next_state: &[f32],
-        terminal: bool,
-    ) -> Result<(), RlError> {
+    pub fn push(&mut self, t: &Transition<'_>) -> Result<(), RlError> {
         match self {
-            Replay::Uniform(r) => r.push(state, action, reward, next_state, terminal),
-            Replay::Prioritized(r) => r.push(state, action, reward, next_state, terminal),
+            Replay::Uniform(r) => r.push(t),
+            Replay::Prioritized(r) => r.push(t),
         }
     }
 

@@ -11,7 +11,7 @@
 //!   is over the filled slots only, i.e. taken at the smallest stored
 //!   priority: `w_i = (p_i / p_min)^-beta` (the `N` and the total cancel).
 
-use super::storage::{Batch, TransitionStore};
+use super::storage::{Batch, Transition, TransitionStore};
 use super::sum_tree::SumTree;
 use crate::rl::RlError;
 use rand::Rng;
@@ -68,15 +68,8 @@ impl PrioritizedReplay {
     }
 
     /// Stores a transition at the current maximum priority.
-    pub fn push(
-        &mut self,
-        state: &[f32],
-        action: usize,
-        reward: f32,
-        next_state: &[f32],
-        terminal: bool,
-    ) -> Result<(), RlError> {
-        let slot = self.store.push(state, action, reward, next_state, terminal)?;
+    pub fn push(&mut self, t: &Transition<'_>) -> Result<(), RlError> {
+        let slot = self.store.push(t)?;
         self.tree.set(slot, self.max_priority)
     }
 
@@ -123,7 +116,7 @@ mod tests {
     fn filled(n: usize, capacity: usize) -> PrioritizedReplay {
         let mut r = PrioritizedReplay::new(capacity, 1, 0.6, 1e-6, None).unwrap();
         for k in 0..n {
-            r.push(&[k as f32], 0, k as f32, &[0.0], false).unwrap();
+            r.push(&Transition::one_step(&[k as f32], 0, k as f32, &[0.0], false)).unwrap();
         }
         r
     }
@@ -136,7 +129,7 @@ mod tests {
         // beta = 1: w = 1/sqrt(2), 1/2, 1.
         let mut r = PrioritizedReplay::new(8, 1, 0.5, 1.0, None).unwrap();
         for k in 0..3 {
-            r.push(&[k as f32], 0, 0.0, &[0.0], false).unwrap();
+            r.push(&Transition::one_step(&[k as f32], 0, 0.0, &[0.0], false)).unwrap();
         }
         r.update(&[0, 1, 2], &[1.0, -3.0, 0.0]).unwrap();
         assert!((r.tree.total() - (3.0 + 2f64.sqrt())).abs() < 1e-12);
@@ -169,11 +162,11 @@ mod tests {
         r.update(&[1], &[10.0]).unwrap();
         let p = (10.0f64 + 1e-6).powf(0.6);
         assert!((r.max_priority - p).abs() < 1e-12);
-        r.push(&[9.0], 1, 0.0, &[0.0], true).unwrap();
+        r.push(&Transition::one_step(&[9.0], 1, 0.0, &[0.0], true)).unwrap();
         assert_eq!(r.tree.get(4), r.max_priority);
         // Lower errors later do not lower the maximum.
         r.update(&[1], &[0.1]).unwrap();
-        r.push(&[9.0], 1, 0.0, &[0.0], true).unwrap();
+        r.push(&Transition::one_step(&[9.0], 1, 0.0, &[0.0], true)).unwrap();
         assert_eq!(r.tree.get(5), p);
     }
 

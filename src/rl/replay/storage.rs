@@ -3,8 +3,34 @@
 
 use crate::rl::RlError;
 
-/// Transitions `(s, a, r, s', terminal)` in flat arrays; the oldest is
-/// overwritten once `capacity` is reached.
+/// One transition as the replay stores it: `(s, a, r, s', terminal)` plus the
+/// number of environment steps from `s` to `s'`. With one-step returns the
+/// horizon is 1; with n-step returns (`agent.n_step`) `reward` is the
+/// discounted sum of up to `n` rewards and the target bootstraps from `s'`
+/// with `gamma^horizon`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transition<'a> {
+    pub state: &'a [f32],
+    pub action: usize,
+    /// Learning-scale reward (summed and discounted over the horizon).
+    pub reward: f32,
+    pub next_state: &'a [f32],
+    /// Goal or collision within the horizon: no bootstrap. A timeout is not
+    /// terminal (it is a truncation).
+    pub terminal: bool,
+    /// Environment steps from `state` to `next_state`, at least 1.
+    pub horizon: u8,
+}
+
+impl<'a> Transition<'a> {
+    /// A one-step transition.
+    pub fn one_step(state: &'a [f32], action: usize, reward: f32, next_state: &'a [f32], terminal: bool) -> Self {
+        Self { state, action, reward, next_state, terminal, horizon: 1 }
+    }
+}
+
+/// Transitions `(s, a, r, s', terminal, horizon)` in flat arrays; the oldest
+/// is overwritten once `capacity` is reached.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TransitionStore {
     capacity: usize,
@@ -17,6 +43,8 @@ pub struct TransitionStore {
     pub(crate) rewards: Vec<f32>,
     /// 1 for terminal transitions (goal or collision: no bootstrap), else 0.
     pub(crate) terminals: Vec<u8>,
+    /// Environment steps from `s` to `s'` (1 without n-step returns).
+    pub(crate) horizons: Vec<u8>,
 }
 
 impl TransitionStore {
@@ -35,6 +63,7 @@ impl TransitionStore {
             actions: vec![0; capacity],
             rewards: vec![0.0; capacity],
             terminals: vec![0; capacity],
+            horizons: vec![1; capacity],
         })
     }
 
@@ -64,14 +93,11 @@ impl TransitionStore {
     }
 
     /// Stores a transition and returns its slot.
-    pub fn push(
-        &mut self,
-        state: &[f32],
-        action: usize,
-        reward: f32,
-        next_state: &[f32],
-        terminal: bool,
-    ) -> Result<usize, RlError> {
+    pub fn push(&mut self, t: &Transition<'_>) -> Result<usize, RlError> {
+        let Transition { state, action, reward, next_state, terminal, horizon } = *t;
+        if horizon == 0 {
+            return Err(RlError::config("transition horizon", horizon, "must be at least 1"));
+        }
         if state.len() != self.dim {
             return Err(RlError::Dimension {
                 what: "state",
@@ -97,6 +123,7 @@ impl TransitionStore {
         self.actions[i] = action;
         self.rewards[i] = reward;
         self.terminals[i] = terminal as u8;
+        self.horizons[i] = horizon;
         self.head = (self.head + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
         Ok(i)
@@ -111,6 +138,7 @@ impl TransitionStore {
         batch.actions[row] = self.actions[slot] as usize;
         batch.rewards[row] = self.rewards[slot];
         batch.terminals[row] = self.terminals[slot] as f32;
+        batch.horizons[row] = self.horizons[slot];
         batch.indices[row] = slot;
     }
 
@@ -144,6 +172,9 @@ pub struct Batch {
     pub next_states: Vec<f32>,
     /// 1.0 where the transition is terminal, else 0.0.
     pub terminals: Vec<f32>,
+    /// Environment steps from state to next state (the bootstrap is
+    /// discounted by `gamma^horizon`).
+    pub horizons: Vec<u8>,
     /// Importance-sampling weights (1 for uniform replay).
     pub weights: Vec<f32>,
 }
@@ -160,6 +191,7 @@ impl Batch {
             rewards: vec![0.0; size],
             next_states: vec![0.0; size * dim],
             terminals: vec![0.0; size],
+            horizons: vec![1; size],
             weights: vec![1.0; size],
         }
     }
@@ -184,7 +216,8 @@ mod tests {
         let mut s = TransitionStore::new(3, 2).unwrap();
         for k in 0..5 {
             let x = k as f32;
-            let slot = s.push(&[x, x], k % 2, x * 10.0, &[x + 1.0, x + 1.0], k == 4).unwrap();
+            let (st, nx) = ([x, x], [x + 1.0, x + 1.0]);
+            let slot = s.push(&Transition { horizon: 1 + (k % 3) as u8, ..Transition::one_step(&st, k % 2, x * 10.0, &nx, k == 4) }).unwrap();
             assert_eq!(slot, k % 3);
         }
         assert_eq!(s.len(), 3);
@@ -193,17 +226,21 @@ mod tests {
         assert_eq!(s.rewards, vec![30.0, 40.0, 20.0]);
         assert_eq!(&s.states[..2], &[3.0, 3.0]);
         assert_eq!(s.terminals, vec![0, 1, 0]);
+        assert_eq!(s.horizons, vec![1, 2, 3]);
         let mut b = Batch::new(1, 2);
         s.gather(1, 0, &mut b);
         assert_eq!((b.actions[0], b.rewards[0], b.terminals[0], b.indices[0]), (0, 40.0, 1.0, 1));
+        assert_eq!(b.horizons[0], 2);
         assert_eq!(b.next_states, vec![5.0, 5.0]);
     }
 
     #[test]
     fn bad_input_is_an_error() {
         let mut s = TransitionStore::new(3, 2).unwrap();
-        assert!(s.push(&[0.0], 0, 0.0, &[0.0, 0.0], false).is_err());
-        assert!(s.push(&[0.0, 0.0], 300, 0.0, &[0.0, 0.0], false).is_err());
+        let (one, two) = ([0.0f32], [0.0f32, 0.0]);
+        assert!(s.push(&Transition::one_step(&one, 0, 0.0, &two, false)).is_err());
+        assert!(s.push(&Transition::one_step(&two, 300, 0.0, &two, false)).is_err());
+        assert!(s.push(&Transition { horizon: 0, ..Transition::one_step(&two, 0, 0.0, &two, false) }).is_err());
         assert!(TransitionStore::new(0, 2).is_err());
         assert!(s.set_position(2, 1).is_err());
         assert!(s.set_position(3, 1).is_ok());

@@ -1,6 +1,6 @@
 //! Uniform experience replay (the baseline DQN, Mnih et al. 2015).
 
-use super::storage::{Batch, TransitionStore};
+use super::storage::{Batch, Transition, TransitionStore};
 use crate::rl::RlError;
 use rand::Rng;
 
@@ -29,15 +29,8 @@ impl UniformReplay {
     }
 
     /// Stores a transition.
-    pub fn push(
-        &mut self,
-        state: &[f32],
-        action: usize,
-        reward: f32,
-        next_state: &[f32],
-        terminal: bool,
-    ) -> Result<(), RlError> {
-        self.store.push(state, action, reward, next_state, terminal).map(|_| ())
+    pub fn push(&mut self, t: &Transition<'_>) -> Result<(), RlError> {
+        self.store.push(t).map(|_| ())
     }
 
     /// Draws `batch.size()` transitions uniformly; all weights are 1.
@@ -64,7 +57,7 @@ mod tests {
     fn samples_only_filled_slots_uniformly() {
         let mut r = UniformReplay::new(100, 1).unwrap();
         for k in 0..4 {
-            r.push(&[k as f32], 0, 0.0, &[0.0], false).unwrap();
+            r.push(&Transition::one_step(&[k as f32], 0, 0.0, &[0.0], false)).unwrap();
         }
         let mut b = Batch::new(1000, 1);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
