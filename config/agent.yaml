@@ -1,6 +1,12 @@
-# Learner configuration (src/rl). Every value here is the built-in default;
-# delete a line to get the same behaviour, change it to deviate. Unknown keys
-# are errors. See README "Learner" for why each value was chosen.
+# Learner configuration (src/rl), what train.launch, the train_*.launch files,
+# pd_train_sim and scripts/experiment.sh use unless given another file.
+# Unknown keys are errors. A missing key takes its built-in default, which is
+# the paper's protocol read literally (config/agent_paper.yaml); the five
+# values marked "NOT THE PAPER'S" below differ from it, for the reasons and
+# measurements in the README ("Where we differ from the paper"): the paper's
+# value is in each comment, and `config:=.../agent_paper.yaml` (launch files)
+# or `--config config/agent_paper.yaml` (pd_train_sim, experiment.sh) restores
+# all of them at once.
 
 agent:
   # dqn | pro_dueling | dueling | per
@@ -20,16 +26,18 @@ agent:
     max_grad_norm: 10.0        # global-norm clipping; null = off
   loss: squared                # squared: 0.5 * delta^2 (Eq. 1); huber
   huber_delta: 1.0
-  gamma: 0.999                 # Table II "attenuation factor", read as the discount
+  gamma: 0.99                  # NOT THE PAPER'S reading (0.999 read as gamma): Table II's "attenuation
+                               #   factor" 0.999 is read as the epsilon decay per step below, and gamma
+                               #   is ROBOTIS turtlebot3_machine_learning's 0.99
   batch_size: 128              # Table II "number of learning experiences per round"
   learning_starts: 128         # learn once the buffer holds one batch
   learn_every: 1               # one learning step per control step
   target_update_every: 1000    # learning steps between target-network copies
   target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
-  n_step: 1                    # n-step returns (1: one-step Q-learning, the paper's)
+  n_step: 3                    # NOT THE PAPER'S (1): 3-step returns (Hessel et al. 2018)
   double_dqn: false            # the paper has none
   replay:
-    capacity: 10000            # Table II
+    capacity: 100000           # NOT THE PAPER'S (Table II: 10000, about 30 episodes): no forgetting
     alpha: 0.6                 # Schaul et al. 2016, proportional variant
     beta0: 0.4                 # Schaul et al. 2016
     beta_steps: 100000         # beta -> 1 linearly over this many learning steps
@@ -37,10 +45,10 @@ agent:
     priority_clip: null        # cap on |TD error| for priorities; null = none
   exploration:
     kind: exponential          # exponential | linear
-    unit: episode              # episode | step
+    unit: step                 # NOT THE PAPER'S reading (episode, decay 0.98): episode | step
     start: 1.0
     end: 0.05
-    decay: 0.98                # per unit (exponential)
+    decay: 0.999               # per unit (exponential): Table II's "attenuation factor" 0.999, per step
     duration: 150              # units from start to end (linear)
 
 state:
@@ -52,7 +60,9 @@ state:
 reward:
   kind: null                   # paper (Eq. 5) | sparse; null = sparse for dqn, paper otherwise
   heading: 1.0                 # C: +C if |theta_g| < pi/2 else -C, every step
-  goal: 200.0                  # r_goal
+  goal: 1000.0                 # r_goal: NOT THE EARLIER CHOICE (200); the paper gives no value (a
+                               #   positive integer); 1000 makes reaching the goal worth more than
+                               #   collecting the heading reward C for ever (C / (1 - gamma) = 100)
   collision: -200.0            # r_collide
   goal_distance: 0.2           # c_d, metres
   collision_distance: 0.18     # c_o, metres from the laser at the robot centre

@@ -8,6 +8,7 @@
   <arg name="episodes" default="0" doc="Episodes; 0 = the paper's number for this world."/>
   <arg name="run_dir" default="" doc="Run directory; empty = PACKAGE/runs/u_shape_ALGORITHM_seedSEED."/>
   <arg name="resume" default="false" doc="Continue a killed run from its checkpoint."/>
+  <arg name="config" default="$(find pro_dueling)/config/agent.yaml" doc="Learner configuration; config/agent_paper.yaml is the paper's protocol read literally."/>
   <arg name="mode" default="lockstep" doc="Simulator mode: lockstep, fast or realtime."/>
   <arg name="rviz" default="false" doc="Show the training in rviz."/>
   <include file="$(find pro_dueling)/launch/train.launch">
@@ -20,6 +21,7 @@
     <arg name="episodes" value="$(arg episodes)"/>
     <arg name="run_dir" value="$(arg run_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="rviz" value="$(arg rviz)"/>
   </include>

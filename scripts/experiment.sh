@@ -6,7 +6,7 @@
 # pd_train_sim and train_node give the same episodes); --ros runs them over
 # ROS instead, one after the other.
 #
-#   bash scripts/experiment.sh [--out DIR] [--seeds "1 2 3"] [--worlds "discrete u_shape mixed1 mixed2"]
+#   bash scripts/experiment.sh [--out DIR] [--seeds "1 2 3 4 5 6 7 8 9 10" (the default)] [--worlds "discrete u_shape mixed1 mixed2"]
 #                              [--algorithms "pro_dueling dqn"] [--jobs N] [--ros] [--episodes N] [--config FILE]
 #                              [--reward paper|sparse (default: each algorithm's own, as in the paper)]
 #
@@ -17,7 +17,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="$here/runs/experiment"
-seeds="1 2 3"
+seeds="1 2 3 4 5 6 7 8 9 10"
 worlds="discrete u_shape mixed1 mixed2"
 algorithms="pro_dueling dqn"
 jobs=1
@@ -86,7 +86,9 @@ export -f run_one
 export out here bin ros episodes config reward
 
 if $ros; then jobs=1; fi
+t_start=$SECONDS
 echo "$plan" | xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _
+t_train=$((SECONDS - t_start))
 
 all=()
 for w in $worlds; do
@@ -95,4 +97,5 @@ for w in $worlds; do
   all+=("${runs[@]}")
 done
 "$bin/pd_report" table --out "$out/results.md" "${all[@]}" > /dev/null
+echo "experiment: $(echo "$plan" | wc -l) runs ($jobs at a time) in ${t_train} s of training, $((SECONDS - t_start)) s with figures and tables (runs kept from before count as 0 s)"
 echo "experiment: figures in $out/WORLD/compare, tables in $out/results.md"

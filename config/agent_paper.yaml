@@ -1,0 +1,79 @@
+# The paper's protocol read literally: Table II's "attenuation factor" 0.999
+# as the discount gamma, one-step targets, the 10,000-transition replay of
+# Table II, r_goal = 200. These were the defaults before the learning study of
+# the README ("Results", "Where we differ from the paper"); train with them by
+#   roslaunch pro_dueling train_mixed.launch config:=$(rospack find pro_dueling)/config/agent_paper.yaml
+#   target/release/pd_train_sim train --config config/agent_paper.yaml ...
+#   bash scripts/experiment.sh --config config/agent_paper.yaml
+# Unknown keys are errors.
+
+agent:
+  # dqn | pro_dueling | dueling | per
+  #   dqn:         plain head, uniform replay     (the paper's baseline)
+  #   pro_dueling: dueling head, SumTree PER      (the paper's algorithm)
+  #   dueling:     dueling head, uniform replay   (ablation)
+  #   per:         plain head, SumTree PER        (ablation)
+  algorithm: pro_dueling
+  seed: 1
+  hidden: [128, 64]            # Fig. 4: FC 128 -> FC 64
+  aggregation: mean            # mean: Q = V + A - mean(A) (Wang et al.); sum: Eq. 4 literally
+  optimizer:
+    learning_rate: 1.0e-4      # Table II
+    beta1: 0.9                 # PyTorch Adam defaults (paper silent)
+    beta2: 0.999
+    eps: 1.0e-8
+    max_grad_norm: 10.0        # global-norm clipping; null = off
+  loss: squared                # squared: 0.5 * delta^2 (Eq. 1); huber
+  huber_delta: 1.0
+  gamma: 0.999                 # Table II "attenuation factor", read as the discount
+  batch_size: 128              # Table II "number of learning experiences per round"
+  learning_starts: 128         # learn once the buffer holds one batch
+  learn_every: 1               # one learning step per control step
+  target_update_every: 1000    # learning steps between target-network copies
+  target_tau: 1.0              # hard copies
+  n_step: 1                    # one-step Q-learning
+  double_dqn: false            # the paper has none
+  replay:
+    capacity: 10000            # Table II
+    alpha: 0.6                 # Schaul et al. 2016, proportional variant
+    beta0: 0.4                 # Schaul et al. 2016
+    beta_steps: 100000         # beta -> 1 linearly over this many learning steps
+    epsilon: 1.0e-6            # added to |TD error|
+    priority_clip: null        # cap on |TD error| for priorities; null = none
+  exploration:
+    kind: exponential          # exponential | linear
+    unit: episode              # episode | step
+    start: 1.0
+    end: 0.05
+    decay: 0.98                # per unit (exponential)
+    duration: 150              # units from start to end (linear)
+
+state:
+  sectors: 12                  # 12 sector minima ...
+  fov_deg: 180.0               # ... over the front 180 degrees (15 degrees each)
+  normalize: true              # network input: ranges/range_max, D_g/distance_scale, theta/pi
+  distance_scale: 5.0          # metres
+
+reward:
+  kind: null                   # paper (Eq. 5) | sparse; null = sparse for dqn, paper otherwise
+  heading: 1.0                 # C: +C if |theta_g| < pi/2 else -C, every step
+  goal: 200.0                  # r_goal
+  collision: -200.0            # r_collide
+  goal_distance: 0.2           # c_d, metres
+  collision_distance: 0.18     # c_o, metres from the laser at the robot centre
+  use_contact: true            # a simulator contact also ends the episode as a collision
+  scale: 0.005                 # rewards x this before learning (Q in units of ~1); records keep the units above
+  shaping: none                # none | geodesic: learn from R + gamma*Phi(s') - Phi(s), Phi = -w * (distance
+                               #   to the goal round the map's obstacles); Ng et al. 1999; not in the paper
+  shaping_weight: 10.0         # w, reward units per metre
+
+actions:                       # Table I
+  linear_speed: 0.15           # m/s, constant
+  angular_speeds: [-1.5, -0.75, 0.0, 0.75, 1.5]   # rad/s for actions 0..4
+
+trainer:
+  max_steps: 400               # Table II; reaching it is a timeout (truncation, bootstrapped)
+  checkpoint_every: 1          # episodes between checkpoints
+  eval_every: 10               # greedy run of the task every N episodes and at the end (0: never);
+                               # model.safetensors is the network of the best one (goal, then fewest steps)
+  eval_runs: 3                 # greedy runs per evaluation (each with other laser noise); all must reach the goal
