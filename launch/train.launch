@@ -24,8 +24,8 @@
   <arg name="x" default="0.0" doc="Simulator spawn x (m); episodes start at the task's start anyway."/>
   <arg name="y" default="0.0" doc="Simulator spawn y (m)."/>
   <arg name="yaw" default="0.0" doc="Simulator spawn heading (rad)."/>
-  <arg name="required" default="false"
-       doc="Stop the whole launch (with roslaunch's REQUIRED-process message) when the trainer exits. By default the simulator exits cleanly after the trainer has gone, which ends the launch too."/>
+  <arg name="required" default="true"
+       doc="Stop the whole launch when the trainer exits (roslaunch then prints its REQUIRED-process line after the trainer's summary). false: only the simulator follows the trainer out; the launch then ends by itself when it did not start the master (scripts/main.sh runs its own roscore for that), and compare.launch uses it for its two trainers."/>
 
   <include file="$(find pro_dueling)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -36,8 +36,8 @@
     <arg name="x" value="$(arg x)"/>
     <arg name="y" value="$(arg y)"/>
     <arg name="yaw" value="$(arg yaw)"/>
-    <!-- The simulator ends once its trainer has gone (the launch then ends
-         with the trainer's summary as the last node output). -->
+    <!-- The simulator exits cleanly once its trainer has gone, so that
+         nothing but the trainer needs to be required. -->
     <arg name="required" value="false"/>
     <arg name="exit_when_client_leaves" value="true"/>
   </include>

@@ -10,6 +10,7 @@
   <arg name="resume" default="false" doc="Continue a killed run from its checkpoint."/>
   <arg name="config" default="$(find pro_dueling)/config/agent.yaml" doc="Learner configuration; config/agent_paper.yaml is the paper's protocol read literally."/>
   <arg name="mode" default="lockstep" doc="Simulator mode: lockstep, fast or realtime."/>
+  <arg name="required" default="true" doc="Stop the launch when training ends (see train.launch); scripts/main.sh sets false and runs its own roscore."/>
   <arg name="rviz" default="false" doc="Show the training in rviz."/>
   <include file="$(find pro_dueling)/launch/train.launch">
     <arg name="task" value="mixed2"/>
@@ -23,6 +24,7 @@
     <arg name="resume" value="$(arg resume)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="$(arg mode)"/>
+    <arg name="required" value="$(arg required)"/>
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 </launch>

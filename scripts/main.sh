@@ -21,20 +21,29 @@ for a in "$@"; do
 done
 run_dir="${run_dir:-$here/runs/mixed1_${algorithm}_seed${seed}}"
 # A private master on a free port, so a roscore the user already runs is
-# left alone; roslaunch starts it and stops it at the end.
+# left alone. It is started here rather than by roslaunch: a roslaunch that
+# did not start the master ends by itself once its nodes have (the trainer
+# with its summary, then the simulator), with no REQUIRED-process error.
 port="$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')"
 export ROS_MASTER_URI="http://localhost:${port}"
 started="$(mktemp)"
-trap 'rm -f "$started"' EXIT
+roscore -p "$port" > "$started.roscore.log" 2>&1 &
+core=$!
+trap 'kill "$core" 2>/dev/null; wait "$core" 2>/dev/null; rm -f "$started" "$started.roscore.log"' EXIT
+for _ in $(seq 100); do
+  rosparam list > /dev/null 2>&1 && break
+  kill -0 "$core" 2>/dev/null || { cat "$started.roscore.log" >&2; echo "main: roscore did not start" >&2; exit 1; }
+  sleep 0.2
+done
 rc=0
-roslaunch -p "$port" pro_dueling train_mixed.launch "$@" || rc=$?
+roslaunch pro_dueling train_mixed.launch required:=false "$@" || rc=$?
 echo
 # roslaunch exits 0 whatever its nodes did: a summary written by this run
 # is what says that training finished.
 if [[ "$run_dir/summary.json" -nt "$started" ]]; then
   "$here/target/${PRO_DUELING_PROFILE:-release}/pd_report" brief "$run_dir"
 else
-  echo "main: no summary in $run_dir (training did not finish; resume with: bash scripts/main.sh resume:=true $*)" >&2
+  echo "main: no new summary in $run_dir (training did not finish; resume with: bash scripts/main.sh resume:=true $*)" >&2
   [[ $rc -ne 0 ]] || rc=1
 fi
 exit "$rc"

@@ -1,0 +1,12 @@
+# Ablation row (scripts/ablation.sh): the shipped configuration without the epsilon-decay reading (gamma 0.999, epsilon 0.98 per episode)
+# Keys not given take the built-in defaults, the paper's literal reading (config/agent_paper.yaml).
+agent:
+  gamma: 0.999
+  n_step: 3
+  replay:
+    capacity: 100000
+  exploration:
+    unit: episode
+    decay: 0.98
+reward:
+  goal: 1000.0

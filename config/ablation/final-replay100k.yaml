@@ -1,0 +1,12 @@
+# Ablation row (scripts/ablation.sh): the shipped configuration with Table II's 10,000-transition replay
+# Keys not given take the built-in defaults, the paper's literal reading (config/agent_paper.yaml).
+agent:
+  gamma: 0.99
+  n_step: 3
+  replay:
+    capacity: 10000
+  exploration:
+    unit: step
+    decay: 0.999
+reward:
+  goal: 1000.0
