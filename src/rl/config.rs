@@ -88,12 +88,34 @@ mod tests {
     use crate::rl::agent::Algorithm;
 
     #[test]
-    fn shipped_config_parses_to_defaults() {
-        let text = include_str!("../../config/agent.yaml");
-        let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent.yaml")).unwrap();
+    fn paper_config_parses_to_defaults() {
+        let text = include_str!("../../config/agent_paper.yaml");
+        let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent_paper.yaml")).unwrap();
         assert_eq!(cfg, RlConfig::default());
         assert_eq!(cfg.reward_kind(), RewardKind::Paper);
         assert_eq!(cfg.resolved().reward.kind, Some(RewardKind::Paper));
+    }
+
+    /// The shipped configuration is the paper's plus exactly the five
+    /// changes the README lists under "Where we differ from the paper", and
+    /// the ablation row `final` is the same configuration.
+    #[test]
+    fn shipped_config_is_the_paper_plus_five_named_changes() {
+        use crate::rl::schedule::DecayUnit;
+        let text = include_str!("../../config/agent.yaml");
+        let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent.yaml")).unwrap();
+        let mut want = RlConfig::default();
+        want.agent.gamma = 0.99;
+        want.agent.exploration.unit = DecayUnit::Step;
+        want.agent.exploration.decay = 0.999;
+        want.agent.n_step = 3;
+        want.agent.replay.capacity = 100_000;
+        want.reward.goal = 1000.0;
+        assert_eq!(cfg, want);
+        let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
+        assert_eq!(row, want);
+        let paper = RlConfig::from_yaml_str(include_str!("../../config/ablation/paper.yaml"), Path::new("paper.yaml")).unwrap();
+        assert_eq!(paper, RlConfig::default());
     }
 
     #[test]
