@@ -322,30 +322,24 @@ pub fn run() -> anyhow::Result<()> {
             eval.path_length_m
         );
     }
+    let done = format!(
+        "train_node: done: {} episodes, {} env steps in {:.1} s ({:.0} env steps/s) -> {}",
+        trainer.episodes_done(),
+        steps,
+        wall,
+        steps as f64 / wall.max(1e-9),
+        run_dir.display()
+    );
     if params.plots {
         let (loaded, pngs) = report::finish_run(&run_dir, &report::ReportOptions::default())?;
         rosrust::ros_info!("train_node: {} plots in {}", pngs.len(), run_dir.join("plots").display());
-        rosrust::ros_info!(
-            "train_node: done: {} episodes, {} env steps in {:.1} s ({:.0} env steps/s) -> {}",
-            trainer.episodes_done(),
-            steps,
-            wall,
-            steps as f64 / wall.max(1e-9),
-            run_dir.display()
-        );
+        rosrust::ros_info!("{done}");
         // The last thing train_node says: what a user reads without opening a file.
         for line in loaded.summary.brief(&run_dir).lines() {
             rosrust::ros_info!("{line}");
         }
     } else {
-        rosrust::ros_info!(
-            "train_node: done: {} episodes, {} env steps in {:.1} s ({:.0} env steps/s) -> {}",
-            trainer.episodes_done(),
-            steps,
-            wall,
-            steps as f64 / wall.max(1e-9),
-            run_dir.display()
-        );
+        rosrust::ros_info!("{done}");
     }
     Ok(())
 }
