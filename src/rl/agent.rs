@@ -473,8 +473,10 @@ impl Agent {
         if !reward.is_finite() {
             return Err(RlError::config("reward", reward, "must be finite"));
         }
-        if state.len() != self.shape().input || next_state.len() != self.shape().input {
-            self.check_state(state)?;
+        // Checked here, not only by the replay: the n-step queue copies the
+        // states before the replay sees them.
+        self.check_state(state)?;
+        if next_state.len() != self.shape().input {
             return Err(RlError::Dimension {
                 what: "next state",
                 expected: self.shape().input,
