@@ -1,0 +1,5 @@
+# Screening row of the README ("What we measured on the way"), seeds 1-3:
+#   bash scripts/ablation.sh --seeds "1 2 3" screening/paper+gamma0.99
+# Keys not given take the built-in defaults, the paper's literal reading.
+agent:
+  gamma: 0.99
