@@ -4,6 +4,7 @@
 //! (description files), `sim` (the simulator), `rl` (the learner), `report`
 //! (run directories, metrics, plots) and `ros` (everything rosrust).
 pub mod bullet;
+pub mod input_file;
 pub mod model;
 pub mod report;
 pub mod rl;

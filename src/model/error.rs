@@ -9,7 +9,8 @@ use thiserror::Error;
 /// unknown, e.g. for a value that came from urdf-rs, which keeps no positions).
 #[derive(Debug, Error)]
 pub enum ModelError {
-    /// The file could not be read (missing, unreadable, not UTF-8).
+    /// The file could not be read (missing, unreadable, not UTF-8, not a
+    /// regular file, over its size cap).
     #[error("{file}: cannot read: {source}")]
     Read {
         file: PathBuf,
@@ -113,17 +114,19 @@ impl ModelError {
     }
 }
 
-/// Reads a whole text file, mapping the failure to [`ModelError::Read`].
-pub(crate) fn read_text(path: &std::path::Path) -> Result<String, ModelError> {
-    std::fs::read_to_string(path).map_err(|source| ModelError::Read {
+/// Reads a whole text file of `kind`, bounded (see [`crate::input_file`]),
+/// mapping the failure to [`ModelError::Read`].
+pub(crate) fn read_text(path: &std::path::Path, kind: crate::input_file::Kind) -> Result<String, ModelError> {
+    crate::input_file::read_text(path, kind).map_err(|source| ModelError::Read {
         file: path.to_path_buf(),
         source,
     })
 }
 
-/// Reads a whole binary file, mapping the failure to [`ModelError::Read`].
-pub(crate) fn read_bytes(path: &std::path::Path) -> Result<Vec<u8>, ModelError> {
-    std::fs::read(path).map_err(|source| ModelError::Read {
+/// Reads a whole binary file of `kind`, bounded (see [`crate::input_file`]),
+/// mapping the failure to [`ModelError::Read`].
+pub(crate) fn read_bytes(path: &std::path::Path, kind: crate::input_file::Kind) -> Result<Vec<u8>, ModelError> {
+    crate::input_file::read(path, kind).map_err(|source| ModelError::Read {
         file: path.to_path_buf(),
         source,
     })

@@ -61,6 +61,7 @@ pub mod distance_field;
 pub mod error;
 pub mod footprint;
 pub mod geometry;
+pub mod limits;
 pub mod occupancy;
 pub mod robot;
 pub mod sdf;

@@ -153,14 +153,14 @@ pub fn load_map_world(path: &Path) -> Result<World, ModelError> {
 /// Unknown cells are not walls. `mode: raw` and `scale` are rejected
 /// (their values are not occupancy thresholds).
 pub fn load_occupancy_map(path: &Path) -> Result<OccupancyMap, ModelError> {
-    let text = read_text(path)?;
+    let text = read_text(path, crate::input_file::Kind::Yaml)?;
     let yaml_err = |message: String| ModelError::Yaml { file: path.to_path_buf(), message };
     let meta: MapYaml = serde_yaml_ng::from_str(&text).map_err(|e| yaml_err(format!("map metadata: {e}")))?;
-    if !(meta.resolution > 0.0 && meta.resolution.is_finite()) {
-        return Err(yaml_err(format!("resolution must be positive, got {}", meta.resolution)));
+    if let Some(problem) = super::limits::size_problem(meta.resolution) {
+        return Err(yaml_err(format!("resolution (metres per pixel) {problem}")));
     }
-    if !meta.origin.iter().all(|v| v.is_finite()) {
-        return Err(yaml_err(format!("origin must be finite, got {:?}", meta.origin)));
+    if let Some(problem) = meta.origin.iter().find_map(|&v| super::limits::coord_problem(v)) {
+        return Err(yaml_err(format!("origin {problem}")));
     }
     if !(0.0..=1.0).contains(&meta.free_thresh)
         || !(0.0..=1.0).contains(&meta.occupied_thresh)
@@ -222,15 +222,19 @@ pub(crate) struct Pgm {
 /// Reads a PGM image: binary (P5, 8 or 16 bit big-endian) or ASCII (P2),
 /// with `#` comments in the header.
 pub(crate) fn read_pgm(path: &Path) -> Result<Pgm, ModelError> {
-    let bytes = read_bytes(path)?;
+    let bytes = read_bytes(path, crate::input_file::Kind::MapImage)?;
     parse_pgm(&bytes).map_err(|message| ModelError::Image { file: path.to_path_buf(), message })
 }
+
+/// The most pixels a map image may have (10,000 x 10,000: 500 m square at
+/// map_server's usual 0.05 m).
+pub const MAX_MAP_PIXELS: usize = 100_000_000;
 
 pub(crate) fn parse_pgm(bytes: &[u8]) -> Result<Pgm, String> {
     let mut pos = 0;
     // Header tokens: magic, width, height, maxval; whitespace and comments
     // between them; exactly one whitespace byte before P5 raster data.
-    let token = |pos: &mut usize| -> Option<String> {
+    let token = |pos: &mut usize| -> Option<&[u8]> {
         loop {
             while *pos < bytes.len() && bytes[*pos].is_ascii_whitespace() {
                 *pos += 1;
@@ -247,33 +251,52 @@ pub(crate) fn parse_pgm(bytes: &[u8]) -> Result<Pgm, String> {
         while *pos < bytes.len() && !bytes[*pos].is_ascii_whitespace() {
             *pos += 1;
         }
-        (*pos > start).then(|| String::from_utf8_lossy(&bytes[start..*pos]).into_owned())
+        // Header tokens and ASCII pixels are short; the error messages
+        // below never quote a token, so a hostile file cannot fill a log.
+        (*pos > start).then(|| &bytes[start..*pos])
     };
     let magic = token(&mut pos).ok_or("empty file")?;
-    if magic != "P5" && magic != "P2" {
-        return Err(format!("magic {magic:?}: only PGM (P5 binary, P2 ASCII) images are supported"));
+    if magic != b"P5".as_slice() && magic != b"P2".as_slice() {
+        return Err("no PGM magic number at the start: only PGM (P5 binary, P2 ASCII) images are supported".into());
     }
+    let binary = magic == b"P5".as_slice();
     let number = |pos: &mut usize, what: &str| -> Result<usize, String> {
         let t = token(pos).ok_or(format!("header ends before {what}"))?;
-        t.parse::<usize>().map_err(|_| format!("bad {what} {t:?}"))
+        std::str::from_utf8(t)
+            .ok()
+            .filter(|t| t.len() <= 12)
+            .and_then(|t| t.parse::<usize>().ok())
+            .ok_or_else(|| format!("{what} is not a non-negative integer"))
     };
     let width = number(&mut pos, "width")?;
     let height = number(&mut pos, "height")?;
     let maxval = number(&mut pos, "maxval")?;
-    if width == 0 || height == 0 || width.saturating_mul(height) > 100_000_000 {
-        return Err(format!("unreasonable size {width} x {height}"));
+    if width == 0 || height == 0 {
+        return Err(format!("size {width} x {height} has no pixels"));
+    }
+    if width.saturating_mul(height) > MAX_MAP_PIXELS {
+        return Err(format!(
+            "{width} x {height} pixels is over the limit of {MAX_MAP_PIXELS} pixels per map"
+        ));
     }
     if maxval == 0 || maxval > 65535 {
         return Err(format!("maxval {maxval} outside 1..65535"));
     }
     let n = width * height;
     let mut pixels = Vec::with_capacity(n);
-    if magic == "P5" {
+    if binary {
         pos += 1; // the single whitespace byte after maxval
         let bpp = if maxval > 255 { 2 } else { 1 };
         let data = bytes.get(pos..).unwrap_or(&[]);
-        if data.len() < n * bpp {
-            return Err(format!("raster has {} bytes, {width} x {height} needs {}", data.len(), n * bpp));
+        // Exactly: a raster longer than the header says is a header that
+        // lies (it would load as a corner of the real image).
+        if data.len() != n * bpp {
+            return Err(format!(
+                "raster has {} bytes, the header's {width} x {height} at {} byte(s) per pixel needs exactly {}",
+                data.len(),
+                bpp,
+                n * bpp
+            ));
         }
         for k in 0..n {
             pixels.push(if bpp == 2 {
@@ -289,6 +312,9 @@ pub(crate) fn parse_pgm(bytes: &[u8]) -> Result<Pgm, String> {
                 return Err(format!("pixel {k} is {v}, above maxval {maxval}"));
             }
             pixels.push(v as u16);
+        }
+        if token(&mut pos).is_some() {
+            return Err(format!("more pixels than the header's {width} x {height}"));
         }
     }
     if let Some(k) = pixels.iter().position(|&v| usize::from(v) > maxval) {
@@ -369,6 +395,40 @@ mod tests {
         assert!(parse_pgm(b"P6 1 1 255\n\0\0\0").unwrap_err().contains("only PGM"));
         // 65546 would wrap to 10 in 16 bits: caught before the conversion.
         assert!(parse_pgm(b"P2 1 1 255\n65546\n").unwrap_err().contains("above maxval"));
+        std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
+    }
+
+    #[test]
+    fn hostile_maps_are_refused_without_quoting_them() {
+        // A header that lies: 10 x 10 over a 260 x 120 raster. Before: an
+        // empty 10 x 10 map.
+        let mut pgm = b"P5 10 10 255\n".to_vec();
+        pgm.extend(std::iter::repeat(255u8).take(260 * 120));
+        let path = write_map("lying", YAML, &pgm);
+        let e = load_occupancy_map(&path).unwrap_err().to_string();
+        assert!(e.contains("m.pgm") && e.contains("raster has 31200 bytes") && e.contains("needs exactly 100"), "{e}");
+        assert!(parse_pgm(b"P2 1 1 255\n7 7\n").unwrap_err().contains("more pixels than the header's 1 x 1"));
+        // Not an image (here a password file): its contents stay out of the error.
+        std::fs::write(path.with_file_name("m.pgm"), "root:*:19000:0:99999:7:::\n").unwrap();
+        let e = load_occupancy_map(&path).unwrap_err().to_string();
+        assert!(e.contains("no PGM magic number") && !e.contains("root"), "{e}");
+        // A 100 MB token gives a short error.
+        let mut long = b"P5 ".to_vec();
+        long.extend(std::iter::repeat(b'9').take(1 << 20));
+        let e = parse_pgm(&long).unwrap_err();
+        assert!(e.len() < 100, "{e}");
+        // The pixel cap.
+        assert!(parse_pgm(b"P5 100000 100000 255\n").unwrap_err().contains("over the limit of 100000000 pixels"));
+        // `image: /dev/zero` (before: 10.5 GB in 15 s) and absurd numbers.
+        std::fs::write(&path, YAML.replace("m.pgm", "/dev/zero")).unwrap();
+        let e = load_occupancy_map(&path).unwrap_err().to_string();
+        assert!(e.contains("/dev/zero") && e.contains("is a character device, not a regular map image file"), "{e}");
+        std::fs::write(&path, YAML.replace("resolution: 0.5", "resolution: 1e308")).unwrap();
+        let e = load_occupancy_map(&path).unwrap_err().to_string();
+        assert!(e.contains("m.yaml") && e.contains("resolution (metres per pixel) 1.000e308 m is over the limit"), "{e}");
+        std::fs::write(&path, YAML.replace("[-1.0, -1.0, 0.0]", "[1.0e308, -1.0, 0.0]")).unwrap();
+        let e = load_occupancy_map(&path).unwrap_err().to_string();
+        assert!(e.contains("origin 1.000e308 is over the limit"), "{e}");
         std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
     }
 }

@@ -34,7 +34,7 @@ pub fn load_world(path: &Path, search: &ModelSearchPath) -> Result<World, ModelE
     match ext.as_deref() {
         Some("yaml" | "yml") => occupancy::load_map_world(path),
         _ => {
-            let xml = read_text(path)?;
+            let xml = read_text(path, crate::input_file::Kind::Sdf)?;
             parse_sdf_world(&xml, path, search)
         }
     }
@@ -48,6 +48,7 @@ pub fn parse_sdf_world(xml: &str, source: &Path, search: &ModelSearchPath) -> Re
     if root.tag_name().name() != "sdf" {
         return Err(f.invalid(root, "the document element of an SDF file must be <sdf>"));
     }
+    check_version(&f, root)?;
     let world = f.require_child(root, "world")?;
     let base_dir = source.parent().unwrap_or(Path::new("."));
     let mut models = Vec::new();
@@ -75,6 +76,29 @@ pub fn parse_sdf_world(xml: &str, source: &Path, search: &ModelSearchPath) -> Re
     })
 }
 
+/// The SDFormat versions this subset reads: 1.0 to 1.12 (the newest
+/// SDFormat specification; Gazebo classic 11 writes 1.6 or 1.7). A missing
+/// `version` is accepted, as Gazebo classic does.
+const SDF_VERSIONS: std::ops::RangeInclusive<u32> = 0..=12;
+
+fn check_version(f: &XmlFile, sdf: Node) -> Result<(), ModelError> {
+    let Some(v) = sdf.attribute("version") else { return Ok(()) };
+    let parts: Vec<&str> = v.trim().split('.').collect();
+    let ok = match parts.as_slice() {
+        [major, minor] => *major == "1" && minor.parse::<u32>().is_ok_and(|m| SDF_VERSIONS.contains(&m)),
+        [major] => *major == "1",
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(f.unsupported(
+            sdf,
+            format!("SDF version {:?} (this reader knows SDFormat 1.0 to 1.12)", crate::input_file::clip(v, 16)),
+        ))
+    }
+}
+
 /// Parses an `<sdf><model>` string as `/gazebo/spawn_sdf_model` receives
 /// it (a bare `<model>` is accepted too). `name_override` replaces the
 /// model's name (the service's `model_name`). Relative URIs resolve against
@@ -86,7 +110,10 @@ pub fn parse_sdf_model(xml: &str, name_override: Option<&str>, search: &ModelSea
     let root = doc.root_element();
     let model = match root.tag_name().name() {
         "model" => root,
-        "sdf" => f.require_child(root, "model")?,
+        "sdf" => {
+            check_version(&f, root)?;
+            f.require_child(root, "model")?
+        }
         _ => return Err(f.invalid(root, "expected <sdf><model>...</model></sdf>")),
     };
     let mut m = read_model(&f, model, Path::new("."), search, 0)?;
@@ -204,12 +231,9 @@ fn read_geometry(
     let Some(g) = geometry.children().find(|c| c.is_element()) else {
         return Err(f.invalid(geometry, "needs one of <box>, <cylinder>, <sphere>, <plane>, <mesh>, <empty>"));
     };
-    let positive = |node: Node, v: f64| {
-        if v > 0.0 {
-            Ok(v)
-        } else {
-            Err(f.invalid(node, format!("must be positive, got {v}")))
-        }
+    let positive = |node: Node, v: f64| match super::limits::size_problem(v) {
+        None => Ok(v),
+        Some(problem) => Err(f.invalid(node, problem)),
     };
     let shape = match g.tag_name().name() {
         "box" => {
@@ -340,7 +364,7 @@ fn read_include(
 /// the highest `version` (Gazebo's choice), else `model.sdf`.
 fn model_sdf_file(dir: &Path) -> Option<PathBuf> {
     let config = dir.join("model.config");
-    if let Ok(text) = std::fs::read_to_string(&config) {
+    if let Ok(text) = crate::input_file::read_text(&config, crate::input_file::Kind::Sdf) {
         if let Ok(doc) = roxmltree::Document::parse(&text) {
             let best = doc
                 .descendants()
@@ -371,12 +395,15 @@ fn read_model_file(
     search: &ModelSearchPath,
     depth: usize,
 ) -> Result<WorldModel, ModelError> {
-    let xml = read_text(sdf_file)?;
+    let xml = read_text(sdf_file, crate::input_file::Kind::Sdf)?;
     let doc = parse_document(&xml, sdf_file)?;
     let f = XmlFile::new(&doc, sdf_file);
     let root = doc.root_element();
     let model = match root.tag_name().name() {
-        "sdf" => f.require_child(root, "model")?,
+        "sdf" => {
+            check_version(&f, root)?;
+            f.require_child(root, "model")?
+        }
         "model" => root,
         _ => return Err(f.invalid(root, "a model file must hold <sdf><model>")),
     };
@@ -386,6 +413,29 @@ fn read_model_file(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The mixed1 world with `from` replaced by `to` (once), parsed.
+    fn mutated_world(from: &str, to: &str) -> Result<World, ModelError> {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/mixed1.world");
+        let xml = std::fs::read_to_string(&path).unwrap();
+        assert!(xml.contains(from), "{from}");
+        parse_sdf_world(&xml.replacen(from, to, 1), &path, &ModelSearchPath::default())
+    }
+
+    #[test]
+    fn absurd_sizes_poses_and_versions_are_refused() {
+        // Before: all three loaded, and the obstacle was gone from the scan.
+        let e = mutated_world("<radius>0.25</radius>", "<radius>1e308</radius>").unwrap_err().to_string();
+        assert!(e.contains("mixed1.world:") && e.contains("geometry/cylinder/radius") && e.contains("over the limit of 10000 m"), "{e}");
+        let e = mutated_world("<size>6.2 0.1 0.5</size>", "<size>6.2 0 0.5</size>").unwrap_err().to_string();
+        assert!(e.contains("must be positive, got 0"), "{e}");
+        let e = mutated_world("<pose>0 3.05 0.25 0 0 0</pose>", "<pose>1e308 3.05 0.25 0 0 0</pose>").unwrap_err().to_string();
+        assert!(e.contains("/pose") && e.contains("pose 1.000e308 is over the limit"), "{e}");
+        let e = mutated_world(r#"<sdf version="1.6">"#, r#"<sdf version="99">"#).unwrap_err().to_string();
+        assert!(e.contains("not supported: SDF version \"99\""), "{e}");
+        assert!(mutated_world(r#"<sdf version="1.6">"#, r#"<sdf version="1.9">"#).is_ok());
+        assert!(mutated_world(r#"<sdf version="1.6">"#, "<sdf>").is_ok());
+    }
     use crate::model::footprint::Footprint2d;
 
     fn no_search() -> ModelSearchPath {

@@ -12,7 +12,7 @@ use std::path::Path;
 /// Reads an STL file and multiplies every vertex by `scale` (per axis).
 /// Identical vertices are merged so that the mesh is indexed.
 pub fn load_stl(path: &Path, scale: Vector3<f64>) -> Result<TriangleMesh, ModelError> {
-    let bytes = read_bytes(path)?;
+    let bytes = read_bytes(path, crate::input_file::Kind::Mesh)?;
     parse_stl(&bytes, scale, path)
 }
 
@@ -40,6 +40,22 @@ pub fn parse_stl(bytes: &[u8], scale: Vector3<f64>, source: &Path) -> Result<Tri
     if triangles.is_empty() {
         return Err(err("no triangles".into()));
     }
+    if triangles.len() > super::limits::MAX_TRIANGLES {
+        return Err(err(format!(
+            "{} triangles is over the limit of {} per mesh",
+            triangles.len(),
+            super::limits::MAX_TRIANGLES
+        )));
+    }
+    for (k, tri) in triangles.iter().enumerate() {
+        for v in tri {
+            for (c, s) in v.iter().zip([scale.x, scale.y, scale.z]) {
+                if let Some(problem) = super::limits::coord_problem(f64::from(*c) * s) {
+                    return Err(err(format!("triangle {k}: scaled vertex coordinate {problem}")));
+                }
+            }
+        }
+    }
     Ok(index_triangles(&triangles, scale, source))
 }
 
@@ -49,6 +65,8 @@ fn binary_size_matches(bytes: &[u8]) -> bool {
 }
 
 fn parse_binary(bytes: &[u8]) -> Vec<[[f32; 3]; 3]> {
+    // The triangle count was checked against the file's size, which its
+    // size cap bounds (input_file::Kind::Mesh).
     bytes[84..]
         .chunks_exact(50)
         .map(|rec| {
@@ -77,7 +95,7 @@ fn parse_ascii(text: &str) -> Result<Vec<[[f32; 3]; 3]>, String> {
                         .parse::<f32>()
                         .ok()
                         .filter(|x| x.is_finite())
-                        .ok_or_else(|| format!("line {}: bad vertex coordinate {w:?}", lineno + 1))?;
+                        .ok_or_else(|| format!("line {}: vertex coordinate is not a finite number", lineno + 1))?;
                 }
                 current.push(v);
             }

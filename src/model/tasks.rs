@@ -158,7 +158,7 @@ struct TaskFile {
 /// Reads the task list (`config/tasks.yaml`: `tasks: [ {name, world, start,
 /// goal, ...}, ... ]`). Names must be unique; numbers finite.
 pub fn load_tasks(path: &Path) -> Result<Vec<TaskSpec>, ModelError> {
-    let text = read_text(path)?;
+    let text = read_text(path, crate::input_file::Kind::Yaml)?;
     let err = |message: String| ModelError::Yaml { file: path.to_path_buf(), message };
     let file: TaskFile = serde_yaml_ng::from_str(&text).map_err(|e| err(format!("task list: {e}")))?;
     for (k, t) in file.tasks.iter().enumerate() {

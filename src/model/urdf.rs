@@ -26,7 +26,7 @@ pub fn load_robot(path: &Path) -> Result<Robot, ModelError> {
 
 /// Reads a URDF file, resolving `package://` URIs through `search`.
 pub fn load_robot_with(path: &Path, search: &ModelSearchPath) -> Result<Robot, ModelError> {
-    let xml = read_text(path)?;
+    let xml = read_text(path, crate::input_file::Kind::Urdf)?;
     Robot::from_urdf_str_with(&xml, path, search)
 }
 
@@ -181,10 +181,10 @@ fn check_structure(f: &XmlFile, root: Node) -> Result<(), ModelError> {
         if let Some(inertial) = f.child(link, "inertial") {
             check_origin(f, inertial)?;
             let mass = f.require_child(inertial, "mass")?;
-            check_attr_numbers(f, mass, "value", 1, true)?;
+            check_attr_numbers(f, mass, "value", 1, Check::NonNegative)?;
             let inertia = f.require_child(inertial, "inertia")?;
             for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
-                check_attr_numbers(f, inertia, a, 1, false)?;
+                check_attr_numbers(f, inertia, a, 1, Check::Finite)?;
             }
         }
     }
@@ -204,13 +204,13 @@ fn check_structure(f: &XmlFile, root: Node) -> Result<(), ModelError> {
             f.require_attr(e, "link")?;
         }
         if let Some(axis) = f.child(joint, "axis") {
-            check_attr_numbers(f, axis, "xyz", 3, false)?;
+            check_attr_numbers(f, axis, "xyz", 3, Check::Finite)?;
         }
         if matches!(kind, "revolute" | "prismatic") {
             let limit = f.require_child(joint, "limit")?;
             for a in ["lower", "upper", "effort", "velocity"] {
                 if limit.attribute(a).is_some() {
-                    check_attr_numbers(f, limit, a, 1, false)?;
+                    check_attr_numbers(f, limit, a, 1, Check::Finite)?;
                 }
             }
         }
@@ -222,7 +222,7 @@ fn check_origin(f: &XmlFile, parent: Node) -> Result<(), ModelError> {
     if let Some(origin) = f.child(parent, "origin") {
         for a in ["xyz", "rpy"] {
             if origin.attribute(a).is_some() {
-                check_attr_numbers(f, origin, a, 3, false)?;
+                check_attr_numbers(f, origin, a, 3, Check::Coordinate)?;
             }
         }
     }
@@ -231,16 +231,16 @@ fn check_origin(f: &XmlFile, parent: Node) -> Result<(), ModelError> {
 
 fn check_geometry(f: &XmlFile, shape: Node) -> Result<(), ModelError> {
     match shape.tag_name().name() {
-        "box" => check_attr_numbers(f, shape, "size", 3, true),
+        "box" => check_attr_numbers(f, shape, "size", 3, Check::Size),
         "cylinder" | "capsule" => {
-            check_attr_numbers(f, shape, "radius", 1, true)?;
-            check_attr_numbers(f, shape, "length", 1, true)
+            check_attr_numbers(f, shape, "radius", 1, Check::Size)?;
+            check_attr_numbers(f, shape, "length", 1, Check::Size)
         }
-        "sphere" => check_attr_numbers(f, shape, "radius", 1, true),
+        "sphere" => check_attr_numbers(f, shape, "radius", 1, Check::Size),
         "mesh" => {
             f.require_attr(shape, "filename")?;
             if shape.attribute("scale").is_some() {
-                check_attr_numbers(f, shape, "scale", 3, false)?;
+                check_attr_numbers(f, shape, "scale", 3, Check::Size)?;
             }
             Ok(())
         }
@@ -248,18 +248,41 @@ fn check_geometry(f: &XmlFile, shape: Node) -> Result<(), ModelError> {
     }
 }
 
-/// A required attribute holding `n` finite numbers (non-negative when
-/// `non_negative`).
-fn check_attr_numbers(f: &XmlFile, node: Node, attr: &str, n: usize, non_negative: bool) -> Result<(), ModelError> {
+/// What the numbers of an attribute must be.
+#[derive(Clone, Copy)]
+enum Check {
+    /// Finite (inertia, axes, joint limits).
+    Finite,
+    /// Finite and not negative (mass).
+    NonNegative,
+    /// A pose coordinate or angle: finite and within `limits::MAX_COORD`.
+    Coordinate,
+    /// A size, radius, length or scale: positive and within `limits::MAX_EXTENT_M`.
+    Size,
+}
+
+/// A required attribute holding `n` numbers that pass `check`.
+fn check_attr_numbers(f: &XmlFile, node: Node, attr: &str, n: usize, check: Check) -> Result<(), ModelError> {
+    use super::limits::{coord_problem, size_problem};
     let text = f.require_attr(node, attr)?;
     let values: Option<Vec<f64>> = text.split_whitespace().map(parse_f64).collect();
-    let ok = values.is_some_and(|v| v.len() == n && (!non_negative || v.iter().all(|x| *x >= 0.0)));
-    if ok {
-        Ok(())
-    } else {
-        let what = if non_negative { "non-negative finite" } else { "finite" };
-        let count = if n == 1 { format!("one {what} number") } else { format!("{n} {what} numbers") };
-        Err(f.bad_number(node, text, &format!("attribute {attr}: {count}")))
+    match values {
+        Some(v) if v.len() == n => {
+            let problem = v.iter().find_map(|&x| match check {
+                Check::Finite => None,
+                Check::NonNegative => (x < 0.0).then(|| format!("must not be negative, got {}", super::limits::num(x))),
+                Check::Coordinate => coord_problem(x),
+                Check::Size => size_problem(x),
+            });
+            match problem {
+                None => Ok(()),
+                Some(p) => Err(f.invalid(node, format!("attribute {attr}: {p}"))),
+            }
+        }
+        _ => {
+            let count = if n == 1 { "one finite number".to_string() } else { format!("{n} finite numbers") };
+            Err(f.bad_number(node, text, &format!("attribute {attr}: {count}")))
+        }
     }
 }
 
@@ -593,6 +616,15 @@ fn read_laser(f: &XmlFile, gazebo: Node, sensor: Node, link: &str, robot: &Robot
     if samples == 0 {
         return Err(f.invalid(horizontal, "samples must be at least 1"));
     }
+    if samples > super::limits::MAX_LASER_SAMPLES {
+        return Err(f.invalid(
+            horizontal,
+            format!("{samples} samples is over the limit of {} per laser", super::limits::MAX_LASER_SAMPLES),
+        ));
+    }
+    if range_max > super::limits::MAX_EXTENT_M {
+        return Err(f.invalid(range, format!("max {}", super::limits::size_problem(range_max).unwrap_or_default())));
+    }
     if max_angle < min_angle {
         return Err(f.invalid(horizontal, format!("max_angle {max_angle} is below min_angle {min_angle}")));
     }
@@ -603,8 +635,15 @@ fn read_laser(f: &XmlFile, gazebo: Node, sensor: Node, link: &str, robot: &Robot
         return Err(f.invalid(ray, format!("noise stddev must not be negative, got {noise_stddev}")));
     }
     let update_rate = f.child_f64(sensor, "update_rate", 0.0)?;
-    if update_rate < 0.0 {
-        return Err(f.invalid(sensor, format!("update_rate must not be negative, got {update_rate}")));
+    if update_rate < 0.0 || update_rate > super::limits::MAX_RATE_HZ {
+        return Err(f.invalid(
+            sensor,
+            format!(
+                "update_rate must be in 0..{} Hz (0: every physics step, as in Gazebo), got {}",
+                super::limits::num(super::limits::MAX_RATE_HZ),
+                super::limits::num(update_rate)
+            ),
+        ));
     }
     let (mut topic, mut frame) = ("scan".to_string(), link.to_string());
     let plugin = sensor.children().find(|p| {
@@ -665,6 +704,36 @@ mod tests {
 
     fn burger() -> Robot {
         load_robot_with(&package_file("urdf/pro_dueling_burger.urdf"), &ModelSearchPath::default()).unwrap()
+    }
+
+    /// The package robot with `from` replaced by `to` (once), loaded.
+    fn mutated_burger(from: &str, to: &str) -> Result<Robot, ModelError> {
+        let path = package_file("urdf/pro_dueling_burger.urdf");
+        let xml = std::fs::read_to_string(&path).unwrap();
+        assert!(xml.contains(from), "{from}");
+        Robot::from_urdf_str_with(&xml.replacen(from, to, 1), &path, &ModelSearchPath::default())
+    }
+
+    #[test]
+    fn absurd_numbers_are_refused_with_the_limit() {
+        // Before: 1e8 samples started, never published and took 5-7 GB; a
+        // 1e308 radius was accepted and the robot vanished from Bullet.
+        let e = mutated_burger("<samples>61</samples>", "<samples>100000000</samples>").unwrap_err().to_string();
+        assert!(e.contains("pro_dueling_burger.urdf:") && e.contains("100000000 samples is over the limit of 20000"), "{e}");
+        let e = mutated_burger(r#"radius="0.105""#, r#"radius="1e308""#).unwrap_err().to_string();
+        assert!(e.contains(":59: <link[base_link]/visual/geometry/cylinder>") && e.contains("1.000e308 m is over the limit"), "{e}");
+        assert!(e.len() < 300, "{e}");
+        let e = mutated_burger(r#"length="0.160""#, r#"length="0""#).unwrap_err().to_string();
+        assert!(e.contains("attribute length: must be positive, got 0"), "{e}");
+        let e = mutated_burger(r#"<origin xyz="0 0 0.010""#, r#"<origin xyz="1e308 0 0.010""#).unwrap_err().to_string();
+        assert!(e.contains("attribute xyz") && e.contains("over the limit"), "{e}");
+        let e = mutated_burger("<update_rate>5</update_rate>", "<update_rate>1e9</update_rate>").unwrap_err().to_string();
+        assert!(e.contains("update_rate must be in 0..100000 Hz") && e.contains("1.000e9"), "{e}");
+        let e = mutated_burger("<max>3.5</max>", "<max>1e300</max>").unwrap_err().to_string();
+        assert!(e.contains("over the limit of 10000 m"), "{e}");
+        // A 309-digit number is quoted short.
+        let e = mutated_burger(r#"radius="0.105""#, &format!(r#"radius="{}x""#, "9".repeat(309))).unwrap_err().to_string();
+        assert!(e.len() < 300 && e.contains("(310 characters)"), "{e}");
     }
 
     #[test]

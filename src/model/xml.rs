@@ -79,7 +79,7 @@ impl<'a, 'input> XmlFile<'a, 'input> {
             file: self.file.to_path_buf(),
             element: self.describe(node),
             line: self.line(node),
-            text: text.to_string(),
+            text: crate::input_file::clip(text, 40),
             expected: expected.to_string(),
         }
     }
@@ -211,6 +211,9 @@ impl<'a, 'input> XmlFile<'a, 'input> {
         };
         if quat {
             let v = parse_vec::<7>(text).ok_or_else(|| self.bad_number(p, text, "7 numbers: x y z qx qy qz qw"))?;
+            if let Some(problem) = v.iter().find_map(|&c| super::limits::coord_problem(c)) {
+                return Err(self.invalid(p, format!("pose {problem}")));
+            }
             let q = Quaternion::new(v[6], v[3], v[4], v[5]);
             if q.norm() < 1e-9 {
                 return Err(self.bad_number(p, text, "a non-zero quaternion"));
@@ -229,6 +232,9 @@ impl<'a, 'input> XmlFile<'a, 'input> {
             },
         };
         let v = parse_vec::<6>(text).ok_or_else(|| self.bad_number(p, text, "6 numbers: x y z roll pitch yaw"))?;
+        if let Some(problem) = v.iter().find_map(|&c| super::limits::coord_problem(c)) {
+            return Err(self.invalid(p, format!("pose {problem}")));
+        }
         let k = if degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
         Ok(xyz_rpy(
             [v[0], v[1], v[2]],

@@ -268,20 +268,36 @@ impl<'a> Loaded<'a> {
         self.st.tensor(name).is_ok()
     }
 
+    /// Reads an F32 tensor; every value must be finite (no file we write
+    /// holds NaN or inf, and a network with one gives NaN Q-values).
     fn f32_into(&self, name: &str, shape: &[usize], out: &mut [f32]) -> Result<(), RlError> {
         let data = self.raw(name, Dtype::F32, shape)?;
         for (o, c) in out.iter_mut().zip(data.chunks_exact(4)) {
             *o = f32::from_le_bytes([c[0], c[1], c[2], c[3]]);
         }
-        Ok(())
+        self.all_finite(name, out.iter().map(|&v| f64::from(v)))
     }
 
+    /// Reads an F64 tensor; every value must be finite.
     fn f64_vec(&self, name: &str, shape: &[usize]) -> Result<Vec<f64>, RlError> {
         let data = self.raw(name, Dtype::F64, shape)?;
-        Ok(data
+        let v: Vec<f64> = data
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
-            .collect())
+            .collect();
+        self.all_finite(name, v.iter().copied())?;
+        Ok(v)
+    }
+
+    fn all_finite(&self, name: &str, values: impl Iterator<Item = f64>) -> Result<(), RlError> {
+        let mut bad = values.enumerate().filter(|(_, v)| !v.is_finite());
+        match bad.next() {
+            None => Ok(()),
+            Some((i, v)) => Err(ck_err(
+                self.path,
+                format!("tensor `{name}` holds non-finite values ({v} at index {i}, {} in all)", 1 + bad.count()),
+            )),
+        }
     }
 
     fn u8_into(&self, name: &str, shape: &[usize], out: &mut [u8]) -> Result<(), RlError> {
@@ -319,7 +335,7 @@ fn unhex(s: &str, path: &Path) -> Result<[u8; 32], RlError> {
 }
 
 fn read_file(path: &Path) -> Result<Vec<u8>, RlError> {
-    std::fs::read(path).map_err(io_err(path))
+    crate::input_file::read(path, crate::input_file::Kind::Checkpoint).map_err(io_err(path))
 }
 
 /// Writes a full training checkpoint (see the module docs).
@@ -446,6 +462,8 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
         ));
     }
     let (cap, dim) = (meta.capacity, meta.dim);
+    let agent_actions = cfg.actions.len();
+    let n_step = cfg.agent.n_step.max(1);
     {
         let store = agent.replay.store_mut();
         f.f32_into("replay.states", &[cap, dim], &mut store.states)?;
@@ -453,10 +471,20 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
         f.u8_into("replay.actions", &[cap], &mut store.actions)?;
         f.f32_into("replay.rewards", &[cap], &mut store.rewards)?;
         f.u8_into("replay.terminals", &[cap], &mut store.terminals)?;
+        let actions = agent_actions;
+        if let Some(i) = store.actions.iter().position(|&a| usize::from(a) >= actions) {
+            return Err(ck_err(f.path, format!("tensor `replay.actions` has {} at slot {i} (the config has {actions} actions)", store.actions[i])));
+        }
+        if let Some(i) = store.terminals.iter().position(|&t| t > 1) {
+            return Err(ck_err(f.path, format!("tensor `replay.terminals` has {} at slot {i} (0 or 1)", store.terminals[i])));
+        }
         if f.has("replay.horizons") {
             f.u8_into("replay.horizons", &[cap], &mut store.horizons)?;
-            if let Some(i) = store.horizons.iter().position(|&h| h == 0) {
-                return Err(ck_err(f.path, format!("tensor `replay.horizons` has 0 at slot {i} (horizons are >= 1)")));
+            if let Some(i) = store.horizons.iter().position(|&h| h == 0 || usize::from(h) > n_step) {
+                return Err(ck_err(
+                    f.path,
+                    format!("tensor `replay.horizons` has {} at slot {i} (1 to the config's n_step {n_step})", store.horizons[i]),
+                ));
             }
         } else {
             store.horizons.fill(1);
@@ -468,8 +496,14 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
         let mut set = vec![0u8; cap];
         f.u8_into("replay.priority_set", &[cap], &mut set)?;
         let set: Vec<bool> = set.iter().map(|&s| s != 0).collect();
+        if let Some(i) = leaves.iter().position(|&l| l < 0.0) {
+            return Err(ck_err(f.path, format!("tensor `replay.priorities` is negative at slot {i}")));
+        }
         p.tree.rebuild(&leaves, &set)?;
         p.max_priority = f64::from_bits(meta.max_priority_bits);
+        if !(p.max_priority.is_finite() && p.max_priority > 0.0) {
+            return Err(ck_err(f.path, format!("replay max_priority {} is not a positive number", p.max_priority)));
+        }
     }
     if (state.records.len() as u64) != agent.counters.episodes {
         return Err(ck_err(

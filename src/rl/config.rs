@@ -39,7 +39,7 @@ impl RlConfig {
 
     /// Reads, resolves and validates a YAML file.
     pub fn load(path: &Path) -> Result<Self, RlError> {
-        let text = std::fs::read_to_string(path).map_err(|source| RlError::Io {
+        let text = crate::input_file::read_text(path, crate::input_file::Kind::Yaml).map_err(|source| RlError::Io {
             path: path.to_path_buf(),
             source,
         })?;

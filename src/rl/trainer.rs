@@ -803,6 +803,43 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
     }
 
+    /// Overwrites every value of tensor `name` in the safetensors file at
+    /// `path` with NaN.
+    fn poison(path: &Path, name: &str) {
+        let mut bytes = std::fs::read(path).unwrap();
+        let (start, len) = {
+            let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+            let data = st.tensor(name).unwrap().data();
+            (data.as_ptr() as usize - bytes.as_ptr() as usize, data.len())
+        };
+        for c in bytes[start..start + len].chunks_exact_mut(4) {
+            c.copy_from_slice(&f32::NAN.to_le_bytes());
+        }
+        std::fs::write(path, bytes).unwrap();
+    }
+
+    #[test]
+    fn non_finite_checkpoints_and_models_are_refused_by_name() {
+        let dir = temp_dir("nan");
+        let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+        tr.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
+        for tensor in ["online.fc1.weight", "target.advantage.bias", "adam.exp_avg_sq.fc2.weight", "replay.rewards", "replay.states"] {
+            let ck = dir.join("ck.safetensors");
+            tr.save_checkpoint(&ck).unwrap();
+            poison(&ck, tensor);
+            // Before: an index-out-of-bounds panic in the first train step.
+            let e = Trainer::resume(&ck).err().expect("a NaN checkpoint must not load").to_string();
+            assert!(e.contains("ck.safetensors") && e.contains(tensor) && e.contains("non-finite"), "{e}");
+            assert_eq!(e.lines().count(), 1, "{e}");
+        }
+        let m = dir.join("model.safetensors");
+        tr.save_model(&m).unwrap();
+        poison(&m, "online.fc2.weight");
+        let e = crate::rl::Policy::load(&m).err().expect("a NaN model must not load").to_string();
+        assert!(e.contains("model.safetensors") && e.contains("online.fc2.weight") && e.contains("non-finite"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     #[test]
     fn model_file_loads_as_policy() {
         let dir = temp_dir("model");

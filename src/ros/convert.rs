@@ -90,10 +90,10 @@ pub fn pose_from_isometry(iso: &Isometry3<f64>) -> Pose {
 /// A message pose as a rigid transform; `field` names it in errors.
 pub fn isometry_from_pose(p: &Pose, field: &str) -> Result<Isometry3<f64>, RosError> {
     let pos = &p.position;
-    if ![pos.x, pos.y, pos.z].iter().all(|v| v.is_finite()) {
+    if let Some(problem) = [pos.x, pos.y, pos.z].iter().find_map(|&v| crate::model::limits::coord_problem(v)) {
         return Err(RosError::BadMessage {
             field: format!("{field}.position"),
-            reason: format!("non-finite position ({}, {}, {})", pos.x, pos.y, pos.z),
+            reason: format!("coordinate {problem}"),
         });
     }
     let rotation = unit_quaternion(&p.orientation, &format!("{field}.orientation"))?;

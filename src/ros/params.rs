@@ -157,7 +157,7 @@ impl SimNodeParams {
 
     /// Loads from a YAML file in the same layout (e.g. `config/sim.yaml`).
     pub fn from_yaml_file(path: &Path) -> Result<(Self, Vec<String>), RosError> {
-        let text = std::fs::read_to_string(path).map_err(|e| RosError::File {
+        let text = crate::input_file::read_text(path, crate::input_file::Kind::Yaml).map_err(|e| RosError::File {
             path: path.to_path_buf(),
             reason: e.to_string(),
         })?;

@@ -307,6 +307,14 @@ fn run_lockstep(node: &Shared, client_left: &mut dyn FnMut() -> bool) -> Result<
     Ok(())
 }
 
+/// The period of something published at `hz`, in nanoseconds. A rate of 0
+/// (SDF's default `<update_rate>`, and what a diff drive's `updateRate` 0
+/// means) is Gazebo's "every world update": one physics step.
+fn period_ns(hz: f64, physics_hz: f64) -> u64 {
+    let hz = if hz.is_finite() && hz > 0.0 { hz } else { physics_hz };
+    ((1e9 / hz).round() as u64).max(1)
+}
+
 /// Realtime (paced by `~real_time_factor`) and fast (unpaced): step from one
 /// publication to the next, in integer nanoseconds so that rates do not
 /// drift. The node is unlocked while this thread waits, so commands and
@@ -314,11 +322,11 @@ fn run_lockstep(node: &Shared, client_left: &mut dyn FnMut() -> bool) -> Result<
 fn run_paced(node: &Shared, client_left: &mut dyn FnMut() -> bool) -> Result<(), RosError> {
     let (clock_ns, odom_ns, scan_ns, pace, rtf) = {
         let n = lock(node);
-        let period_ns = |hz: f64| ((1e9 / hz).round() as u64).max(1);
+        let physics_hz = n.sim.config().physics_rate_hz;
         (
-            period_ns(n.params.clock_rate),
-            period_ns(n.sim.robot().diff_drive.update_rate.max(1e-3)),
-            n.laser.as_ref().map(|l| period_ns(l.update_rate.max(1e-3))),
+            period_ns(n.params.clock_rate, physics_hz),
+            period_ns(n.sim.robot().diff_drive.update_rate, physics_hz),
+            n.laser.as_ref().map(|l| period_ns(l.update_rate, physics_hz)),
             n.mode == Mode::Realtime,
             n.params.real_time_factor,
         )
@@ -477,10 +485,10 @@ impl SimNode {
                 if let Some(n) = self.clamp_warning.ready() {
                     rosrust::ros_warn!(
                         "cmd_vel ({}, {}) is beyond the limits, clamped to ({}, {}){}",
-                        linear,
-                        angular,
-                        l,
-                        a,
+                        model::limits::num(linear),
+                        model::limits::num(angular),
+                        model::limits::num(l),
+                        model::limits::num(a),
                         suppressed(n)
                     );
                 }
@@ -729,6 +737,9 @@ impl SimNode {
             Ok(p) => reference * p,
             Err(e) => return fail(format!("SetModelState: {e}")),
         };
+        if let Some(problem) = pose.translation.vector.iter().find_map(|&v| model::limits::coord_problem(v)) {
+            return fail(format!("SetModelState: the pose in the world: coordinate {problem}"));
+        }
         if s.model_name == self.robot_name {
             self.sim.set_robot_pose(pose2_from_isometry(&pose));
             self.after_jump();
@@ -798,8 +809,10 @@ impl SimNode {
             Ok(p) => p,
             Err(e) => return fail(format!("SpawnModel: {e}")),
         };
-        let name = (!req.model_name.is_empty()).then_some(req.model_name.as_str());
-        let mut m = match model::parse_sdf_model(&req.model_xml, name, &self.search) {
+        if req.model_name.trim().is_empty() {
+            return fail("SpawnModel: model_name is empty (every model needs a name to be set or deleted by)".into());
+        }
+        let mut m = match model::parse_sdf_model(&req.model_xml, Some(req.model_name.as_str()), &self.search) {
             Ok(m) => m,
             Err(e) => return fail(format!("SpawnModel: {e}")),
         };
@@ -809,6 +822,9 @@ impl SimNode {
         // As gazebo_ros: the initial pose is applied on top of the pose the
         // model's own XML gives.
         m.pose = reference * initial * m.pose;
+        if let Some(problem) = m.pose.translation.vector.iter().find_map(|&v| model::limits::coord_problem(v)) {
+            return fail(format!("SpawnModel: the model's pose in the world: coordinate {problem}"));
+        }
         if let Err(e) = self.sim.add_model(&m) {
             return fail(format!("SpawnModel: {e}"));
         }

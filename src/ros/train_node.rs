@@ -116,7 +116,7 @@ pub fn resolve_config(params: &TrainNodeParams, task: &TaskSpec) -> anyhow::Resu
     let path = params.or_default(&params.config, "config/agent.yaml");
     // Parsed without resolving: the reward kind left open in the file must
     // follow the algorithm chosen here.
-    let text = std::fs::read_to_string(&path)
+    let text = crate::input_file::read_text(&path, crate::input_file::Kind::Yaml)
         .with_context(|| format!("cannot read the learner configuration {}", path.display()))?;
     let mut cfg: RlConfig = serde_yaml_ng::from_str(&text)
         .map_err(|e| RlError::ConfigParse { path: path.clone(), message: e.to_string() })?;

@@ -144,7 +144,7 @@ impl NavigateParams {
             path: path.to_path_buf(),
             reason,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| file_err(e.to_string()))?;
+        let text = crate::input_file::read_text(path, crate::input_file::Kind::Yaml).map_err(|e| file_err(e.to_string()))?;
         let value: serde_json::Value = serde_yaml_ng::from_str(&text).map_err(|e| file_err(e.to_string()))?;
         Self::from_value(value)
     }
