@@ -15,6 +15,7 @@
   <arg name="spawn_after_steps" default="10" doc="Steps driven before the temporary obstacles appear."/>
   <arg name="seed" default="0" doc="Seed of the simulator's laser noise."/>
   <arg name="result_file" default="" doc="Write the result JSON (and NAME_path.csv) here."/>
+  <arg name="overwrite_result" default="false" doc="Allow result_file to replace an existing file."/>
   <arg name="exit_after_result" default="false" doc="Stop everything after the run."/>
 
   <include file="$(find pro_dueling)/launch/navigate.launch">
@@ -32,6 +33,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="result_file" value="$(arg result_file)"/>
+    <arg name="overwrite_result" value="$(arg overwrite_result)"/>
     <arg name="exit_after_result" value="$(arg exit_after_result)"/>
   </include>
 </launch>

@@ -29,6 +29,8 @@
   <arg name="max_steps" default="1000" doc="Steps per goal before the run ends as a timeout."/>
   <arg name="result_file" default=""
        doc="Write each result as JSON here (and the path as NAME_path.csv beside it); relative to the package folder."/>
+  <arg name="overwrite_result" default="false"
+       doc="Allow result_file to replace a file that exists when the node starts (otherwise an error)."/>
   <arg name="exit_after_result" default="false"
        doc="Stop everything after the first result (scripted runs)."/>
   <arg name="sim" default="true" doc="Start sim_node; false: drive a simulator (or robot) that already runs."/>
@@ -61,6 +63,7 @@
       <param name="spawn_obstacles" value="$(arg spawn_obstacles)"/>
       <param name="spawn_after_steps" value="$(arg spawn_after_steps)"/>
       <param name="result_file" value="$(arg result_file)"/>
+      <param name="overwrite_result" value="$(arg overwrite_result)"/>
       <param name="exit_after_result" value="$(arg exit_after_result)"/>
       <param name="package_root" value="$(find pro_dueling)"/>
     </node>

@@ -26,6 +26,8 @@
        doc="Goal to draw as a grey box, as &quot;[x, y]&quot; in m (none: no goal, or a spawned model named goal)."/>
   <arg name="required" default="true"
        doc="Stop the whole launch when the simulator stops."/>
+  <arg name="respawn_on_crash" default="false"
+       doc="Start the simulator again when it crashes (a signal or a panic; not after a clean or an error exit), at most 5 times a minute; train.launch sets it, so that a crash costs one episode."/>
   <arg name="exit_when_client_leaves" default="false"
        doc="Exit cleanly once the cmd_vel publisher that was there has gone (train.launch: the launch ends with the trainer)."/>
   <arg name="config" default="$(find pro_dueling)/config/sim.yaml"
@@ -46,7 +48,8 @@
 
     <param name="robot_description" textfile="$(arg robot)"/>
 
-    <node pkg="pro_dueling" type="sim_node" name="sim_node" output="screen" required="$(arg required)">
+    <node pkg="pro_dueling" type="sim_node" name="sim_node" output="screen" required="$(arg required)"
+          args="$(eval '--respawn-on-crash' if str(arg('respawn_on_crash')).lower() in ('true', '1') else '')">
       <rosparam command="load" file="$(arg config)"/>
       <param name="exit_when_client_leaves" value="$(arg exit_when_client_leaves)"/>
       <param name="mode" value="$(arg mode)"/>

@@ -15,10 +15,13 @@
   <arg name="episodes" default="0" doc="Episodes to train; 0 = the paper's number for the task."/>
   <arg name="run_dir" default="" doc="Run directory; empty = PACKAGE/runs/TASK_ALGORITHM_seedSEED."/>
   <arg name="resume" default="false" doc="Continue the run in run_dir from its last checkpoint (after a kill)."/>
+  <arg name="overwrite" default="false" doc="Start again in run_dir even if it holds a run with episodes, or files that are not a run (both are errors otherwise)."/>
   <arg name="config" default="$(find pro_dueling)/config/agent.yaml" doc="Learner configuration (YAML)."/>
   <arg name="mode" default="lockstep"
        doc="Simulator mode: lockstep (deterministic, as fast as the CPU allows), fast or realtime (as a Gazebo setup runs)."/>
   <arg name="rviz" default="false" doc="Show the training in rviz."/>
+  <arg name="sim" default="true"
+       doc="Start a simulator (sim.launch). false: attach to one that already runs in namespace ns (started with sim.launch, mode lockstep for lockstep training)."/>
   <arg name="ns" default="/" doc="Namespace of this simulator + trainer pair (several train side by side)."/>
   <arg name="world" default="$(arg task)" doc="World of the simulator; defaults to the task's world of the same name."/>
   <arg name="x" default="0.0" doc="Simulator spawn x (m); episodes start at the task's start anyway."/>
@@ -27,7 +30,7 @@
   <arg name="required" default="true"
        doc="Stop the whole launch when the trainer exits (roslaunch then prints its REQUIRED-process line after the trainer's summary). false: only the simulator follows the trainer out; the launch then ends by itself when it did not start the master (scripts/main.sh runs its own roscore for that), and compare.launch uses it for its two trainers."/>
 
-  <include file="$(find pro_dueling)/launch/sim.launch">
+  <include if="$(arg sim)" file="$(find pro_dueling)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="rviz" value="$(arg rviz)"/>
@@ -40,6 +43,9 @@
          nothing but the trainer needs to be required. -->
     <arg name="required" value="false"/>
     <arg name="exit_when_client_leaves" value="true"/>
+    <!-- A simulator crash costs one episode: the simulator starts again and
+         the trainer gives the cut episode up and runs it again. -->
+    <arg name="respawn_on_crash" value="true"/>
   </include>
 
   <group ns="$(arg ns)">
@@ -52,6 +58,7 @@
       <param name="episodes" value="$(arg episodes)"/>
       <param name="run_dir" value="$(arg run_dir)"/>
       <param name="resume" value="$(arg resume)"/>
+      <param name="overwrite" value="$(arg overwrite)"/>
       <param name="config" value="$(arg config)"/>
       <param name="package_root" value="$(find pro_dueling)"/>
       <param name="env/lockstep" value="$(eval arg('mode') == 'lockstep')"/>

@@ -8,6 +8,7 @@
   <arg name="episodes" default="0" doc="Episodes; 0 = the paper's number for this world."/>
   <arg name="run_dir" default="" doc="Run directory; empty = PACKAGE/runs/mixed1_ALGORITHM_seedSEED."/>
   <arg name="resume" default="false" doc="Continue a killed run from its checkpoint."/>
+  <arg name="overwrite" default="false" doc="Start again in run_dir even if it holds a run (or files that are not a run)."/>
   <arg name="config" default="$(find pro_dueling)/config/agent.yaml" doc="Learner configuration; config/agent_paper.yaml is the paper's protocol read literally."/>
   <arg name="mode" default="lockstep" doc="Simulator mode: lockstep, fast or realtime."/>
   <arg name="required" default="true" doc="Stop the launch when training ends (see train.launch); scripts/main.sh sets false and runs its own roscore."/>
@@ -22,6 +23,7 @@
     <arg name="episodes" value="$(arg episodes)"/>
     <arg name="run_dir" value="$(arg run_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
+    <arg name="overwrite" value="$(arg overwrite)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="required" value="$(arg required)"/>

@@ -9,7 +9,7 @@
 //! pd_train_sim train --out DIR [--task mixed1] [--tasks config/tasks.yaml] [--episodes N]
 //!                    [--seed S] [--sim-seed S (default: --seed)]
 //!                    [--algorithm pro_dueling|dqn|dueling|per] [--reward paper|sparse]
-//!                    [--config config/agent.yaml]
+//!                    [--config config/agent.yaml] [--overwrite true (start again in a DIR that holds a run or other files)]
 //!                    [--random-tasks discrete,u_shape,mixed1,mixed2,empty]   (task or world names)
 //!                    [--validate-every N [--validate-tasks 30]]
 //! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--world NAME] [--start X,Y,YAW] [--goal X,Y]
@@ -326,7 +326,8 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
         let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
         trainer.set_shaping_field(pro_dueling::rl::shaping_field(&cfg, &world, spec.goal, robot.footprint_radius()));
     }
-    let mut run = RunDir::create(&out, &cfg)?;
+    let overwrite: bool = parse(o, "overwrite", false)?;
+    let mut run = RunDir::create_with(&out, &cfg, overwrite)?;
     let t0 = std::time::Instant::now();
     let mut steps = 0u64;
     let mut evals = Vec::new();

@@ -36,6 +36,12 @@ pub enum ReportError {
         "{path}: already holds {rows} episode rows; resume the run or choose another run directory"
     )]
     RunExists { path: PathBuf, rows: usize },
+    /// The directory holds files but no run of ours (no `config.yaml`, no
+    /// `episodes.csv`): writing into it would overwrite someone's files.
+    #[error(
+        "{path}: is not empty and is not a run directory (it holds {entry:?}, but no config.yaml or episodes.csv); choose another run directory, or overwrite it explicitly"
+    )]
+    NotARun { path: PathBuf, entry: String },
     #[error("{path}: the checkpoint is episode {checkpoint} but the last complete row is episode {last_row:?}; rows between were lost (append the row before saving the checkpoint)")]
     MissingRows {
         path: PathBuf,

@@ -112,17 +112,52 @@ const WORLD: &str = "world_2d.json";
 const CHECKPOINTS: &str = "checkpoints";
 const PLOTS: &str = "plots";
 
+/// The first entry of `root` when it is a non-empty directory that holds
+/// neither `config.yaml` nor `episodes.csv` (so not a run of ours); `None`
+/// when it is missing, empty or a run.
+fn foreign_entry(root: &Path) -> Result<Option<String>, ReportError> {
+    let entries = match fs::read_dir(root) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(ReportError::io(root, e)),
+    };
+    let mut first = None;
+    for e in entries {
+        let name = e.map_err(|e| ReportError::io(root, e))?.file_name().to_string_lossy().into_owned();
+        if name == CONFIG || name == EPISODES {
+            return Ok(None);
+        }
+        first.get_or_insert(name);
+    }
+    Ok(first)
+}
+
 impl RunDir {
     /// Creates (or reuses an empty) run directory: the sub-directories,
     /// `config.yaml` from `config`, and `episodes.csv` with its header.
     /// Refuses a directory whose `episodes.csv` already holds rows.
     pub fn create(root: impl AsRef<Path>, config: &impl Serialize) -> Result<Self, ReportError> {
+        Self::create_with(root, config, false)
+    }
+
+    /// [`RunDir::create`], or with `overwrite` a fresh run in any directory:
+    /// an existing run's rows are dropped, and a directory that is not a run
+    /// gets the run's files written among its own. Without `overwrite`, a
+    /// non-empty directory that is not a run of ours
+    /// ([`ReportError::NotARun`]) and a run with episodes
+    /// ([`ReportError::RunExists`]) are errors.
+    pub fn create_with(root: impl AsRef<Path>, config: &impl Serialize, overwrite: bool) -> Result<Self, ReportError> {
         let root = root.as_ref().to_path_buf();
+        if !overwrite {
+            if let Some(entry) = foreign_entry(&root)? {
+                return Err(ReportError::NotARun { path: root, entry });
+            }
+        }
         for d in [root.clone(), root.join(CHECKPOINTS), root.join(PLOTS)] {
             fs::create_dir_all(&d).map_err(|e| ReportError::io(&d, e))?;
         }
         let csv = root.join(EPISODES);
-        if csv.exists() {
+        if csv.exists() && !overwrite {
             let rows = read_episodes(&csv)?.len();
             if rows > 0 {
                 return Err(ReportError::RunExists { path: csv, rows });
@@ -586,6 +621,34 @@ mod tests {
             RunDir::create(&root, &cfg),
             Err(ReportError::RunExists { rows: 3, .. })
         ));
+    }
+
+    #[test]
+    fn a_directory_that_is_not_a_run_is_left_alone_unless_overwritten() {
+        let guard = test_dir("foreign");
+        let root = guard.to_path_buf();
+        fs::write(root.join("notes.txt"), "mine").unwrap();
+        // Before: config.yaml written over silently.
+        match RunDir::create(&root, &"cfg") {
+            Err(e @ ReportError::NotARun { .. }) => {
+                let m = e.to_string();
+                assert!(m.contains("notes.txt") && m.contains("is not a run directory"), "{m}");
+            }
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+        assert!(!root.join(CONFIG).exists());
+        let mut run = RunDir::create_with(&root, &"cfg", true).unwrap();
+        run.append_episode(ep(1, Outcome::Goal)).unwrap();
+        drop(run);
+        assert_eq!(fs::read_to_string(root.join("notes.txt")).unwrap(), "mine");
+        // A run with rows: an error, or a fresh start when overwriting.
+        assert!(matches!(RunDir::create(&root, &"cfg"), Err(ReportError::RunExists { rows: 1, .. })));
+        drop(RunDir::create_with(&root, &"cfg", true).unwrap());
+        assert_eq!(RunFiles::new(root.clone()).episodes().unwrap().len(), 0);
+        // Empty and missing directories are fine.
+        let empty = test_dir("empty");
+        RunDir::create(empty.to_path_buf(), &"cfg").unwrap();
+        RunDir::create(empty.join("missing"), &"cfg").unwrap();
     }
 
     #[test]

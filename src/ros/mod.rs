@@ -7,6 +7,7 @@ pub mod convert;
 pub mod env_client;
 pub mod error;
 pub mod gazebo_msgs;
+pub mod loopback;
 pub mod markers;
 pub mod navigate;
 pub mod params;

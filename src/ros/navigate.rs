@@ -123,6 +123,7 @@ enum Event {
 /// Reads the parameters, loads the model (and task) and runs until
 /// shutdown, or until the first result with `~exit_after_result`.
 pub fn run() -> Result<(), RosError> {
+    super::loopback::loopback_unless_configured();
     rosrust::try_init("navigate_node").map_err(|e| {
         let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311/".into());
         RosError::ros("connect to the ROS master at", &master, e)
@@ -132,6 +133,7 @@ pub fn run() -> Result<(), RosError> {
         rosrust::ros_warn!("navigate_node: unknown parameter ~{} ignored", key);
     }
     let root = params.package_root();
+    params::check_result_file(&params, &root)?;
     let (policy, model_path) = load_policy(&params.model, &root)?;
     let task = load_task(&params)?;
     let cfg = NavigatorConfig {

@@ -87,6 +87,10 @@ pub struct SimNodeParams {
     /// "REQUIRED process has died" error; a trainer killed without
     /// unregistering (`kill -9`) leaves the simulator running.
     pub exit_when_client_leaves: bool,
+    /// Raises the size cap of every file the node reads (robot, world,
+    /// meshes, maps) to this many MiB (default: `0` = the built-in caps of
+    /// `input_file::Kind`, or `PRO_DUELING_MAX_FILE_MB`).
+    pub max_file_mb: f64,
     /// Simulator options (`~sim/physics_rate_hz`, `~sim/laser_noise`,
     /// `~sim/odom_noise/...`, `~sim/max_linear`, ...; default:
     /// [`SimConfig::default`]). Its `seed` and `spawn` are overridden by
@@ -115,6 +119,7 @@ impl Default for SimNodeParams {
             marker_rate: 2.0,
             package_root: String::new(),
             exit_when_client_leaves: false,
+            max_file_mb: 0.0,
             sim: SimConfig::default(),
         }
     }
@@ -186,6 +191,12 @@ impl SimNodeParams {
             positive("control_period", p)?;
         }
         positive("clock_rate", self.clock_rate)?;
+        if !(self.max_file_mb.is_finite() && self.max_file_mb >= 0.0) {
+            return Err(RosError::Param {
+                name: "~max_file_mb".into(),
+                reason: format!("must be >= 0 (MiB; 0 = the built-in caps), got {}", self.max_file_mb),
+            });
+        }
         positive("marker_rate", self.marker_rate)?;
         if !(self.trajectory_spacing.is_finite() && self.trajectory_spacing >= 0.0) {
             return Err(RosError::Param {

@@ -120,6 +120,7 @@ pub struct SimNode {
 /// Reads the node's parameters, loads robot and world, and runs until
 /// shutdown. Errors name the file or parameter at fault.
 pub fn run() -> Result<(), RosError> {
+    super::loopback::loopback_unless_configured();
     rosrust::try_init("sim_node").map_err(|e| {
         let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311/".into());
         RosError::ros("connect to the ROS master at", &master, e)
@@ -127,6 +128,9 @@ pub fn run() -> Result<(), RosError> {
     let (params, unknown) = SimNodeParams::from_value(private_params())?;
     for key in unknown {
         rosrust::ros_warn!("sim_node: unknown parameter ~{} ignored", key);
+    }
+    if params.max_file_mb > 0.0 {
+        crate::input_file::raise_all((params.max_file_mb * 1024.0 * 1024.0).min(u64::MAX as f64) as u64);
     }
     let package_root = params.package_root();
     let search = ModelSearchPath::from_env(&package_root);

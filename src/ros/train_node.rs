@@ -47,6 +47,9 @@ pub struct TrainNodeParams {
     /// Continue the run in `run_dir` from its checkpoint (default: `false`).
     /// Without it an existing run directory with episodes is an error.
     pub resume: bool,
+    /// Start a fresh run in `run_dir` even when it holds a run with episodes
+    /// or files that are not a run (default: `false`: both are errors).
+    pub overwrite: bool,
     /// Robot description, for the footprint radius used by the report
     /// (default: `<package>/urdf/pro_dueling_burger.urdf`).
     pub robot: String,
@@ -72,6 +75,7 @@ impl Default for TrainNodeParams {
             episodes: 0,
             run_dir: String::new(),
             resume: false,
+            overwrite: false,
             robot: String::new(),
             evaluate: true,
             plots: true,
@@ -167,6 +171,7 @@ fn unknown_keys(value: &serde_json::Value) -> Vec<String> {
 
 /// Reads the parameters, trains, reports. Errors name the file or parameter.
 pub fn run() -> anyhow::Result<()> {
+    super::loopback::loopback_unless_configured();
     rosrust::try_init("train_node").map_err(|e| {
         let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311/".into());
         anyhow!("cannot connect to the ROS master at {master}: {e}")
@@ -220,8 +225,11 @@ pub fn run() -> anyhow::Result<()> {
             rl: cfg.clone(),
             env: params.env.clone(),
         };
-        let run = RunDir::create(&run_dir, &resolved).with_context(|| {
-            format!("run directory {} (pass resume:=true to continue it, or another run_dir)", run_dir.display())
+        let run = RunDir::create_with(&run_dir, &resolved, params.overwrite).with_context(|| {
+            format!(
+                "run directory {} (pass resume:=true to continue a run, overwrite:=true to start again in it, or another run_dir)",
+                run_dir.display()
+            )
         })?;
         // The 2D map for plots and the lower bound, so the report never has
         // to parse world files.

@@ -68,6 +68,10 @@ pub struct NavigateParams {
     /// with the driven path beside it as `<stem>_path.csv` (default: empty
     /// = no file).
     pub result_file: String,
+    /// Allow `result_file` to replace a file that exists when the node
+    /// starts (default: `false`: an error, so that an earlier result is
+    /// never lost by accident).
+    pub overwrite_result: bool,
     /// Shut the node down after the first result (for scripted runs with
     /// `required="true"`) (default: `false`: stay and wait for new goals).
     pub exit_after_result: bool,
@@ -101,6 +105,7 @@ impl Default for NavigateParams {
             spawn_after_steps: 10,
             spawn_clearance: 0.6,
             result_file: String::new(),
+            overwrite_result: false,
             exit_after_result: false,
             log_every: 50,
             step_timeout: 5.0,
@@ -217,6 +222,25 @@ impl NavigateParams {
 
 /// A user-given path: as given if absolute or if it exists from the current
 /// folder, else relative to `package_root`.
+/// Refuses a `~result_file` that exists before the node wrote anything,
+/// unless `~overwrite_result` is set.
+pub fn check_result_file(params: &NavigateParams, package_root: &Path) -> Result<(), RosError> {
+    if params.result_file.is_empty() || params.overwrite_result {
+        return Ok(());
+    }
+    let file = resolve_relative(&params.result_file, package_root);
+    if file.exists() {
+        return Err(param_err(
+            "result_file",
+            format!(
+                "{} exists; pass overwrite_result:=true to replace it, or name another file",
+                file.display()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 pub fn resolve_relative(given: &str, package_root: &Path) -> PathBuf {
     let p = Path::new(given);
     if p.is_absolute() || p.exists() {
@@ -230,6 +254,22 @@ pub fn resolve_relative(given: &str, package_root: &Path) -> PathBuf {
 mod tests {
     use super::*;
     use serde_json::json;
+
+    #[test]
+    fn an_existing_result_file_is_kept_unless_overwrite_is_asked() {
+        let dir = std::env::temp_dir().join(format!("pd_nav_result_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("r.json");
+        let _ = std::fs::remove_file(&file);
+        let mut p = NavigateParams { result_file: file.display().to_string(), ..Default::default() };
+        check_result_file(&p, &dir).unwrap();
+        std::fs::write(&file, "{}").unwrap();
+        let e = check_result_file(&p, &dir).unwrap_err().to_string();
+        assert!(e.contains("~result_file") && e.contains("r.json exists") && e.contains("overwrite_result:=true"), "{e}");
+        p.overwrite_result = true;
+        check_result_file(&p, &dir).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn empty_tree_gives_defaults() {

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Kills sim_node (SIGKILL) in the middle of a training run and checks that
+the run finishes with every episode in episodes.csv exactly once."""
+
+import csv
+import os
+import signal
+import time
+import unittest
+import xmlrpc.client
+
+import rosgraph
+import rosnode
+import rospy
+import rostest
+
+
+def rows(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def sim_pid():
+    """The pid of the process registered as sim_node (the simulator itself,
+    not its supervisor), or None while none is registered."""
+    try:
+        uri = rosnode.get_api_uri(rosgraph.Master("/test_sim_crash"), "/sim_node", skip_cache=True)
+        if not uri:
+            return None
+        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/test_sim_crash")
+        return pid if code == 1 else None
+    except (OSError, rosnode.ROSNodeIOException, xmlrpc.client.Error):
+        return None
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+        return True
+    except OSError:
+        return False
+
+
+class SimCrash(unittest.TestCase):
+    def test_a_crash_costs_one_episode(self):
+        run_dir = rospy.get_param("~run_dir")
+        episodes = int(rospy.get_param("~episodes"))
+        kill_after = int(rospy.get_param("~kill_after_rows"))
+        csv_path = os.path.join(run_dir, "episodes.csv")
+
+        deadline = time.time() + 120
+        while len(rows(csv_path)) < kill_after and time.time() < deadline and not rospy.is_shutdown():
+            time.sleep(0.05)
+        self.assertGreaterEqual(len(rows(csv_path)), kill_after, "training did not start")
+        old = sim_pid()
+        self.assertIsNotNone(old, "no sim_node registered")
+        os.kill(old, signal.SIGKILL)
+        killed_at = len(rows(csv_path))
+        # The supervisor starts a new simulator, which registers again.
+        deadline = time.time() + 60
+        new = None
+        while time.time() < deadline and not rospy.is_shutdown():
+            new = sim_pid()
+            if new is not None and new != old and alive(new):
+                break
+            time.sleep(0.2)
+        self.assertTrue(new is not None and new != old, "sim_node was not started again")
+        # The run goes on to the end.
+        summary = os.path.join(run_dir, "summary.json")
+        deadline = time.time() + 200
+        while not os.path.exists(summary) and time.time() < deadline and not rospy.is_shutdown():
+            time.sleep(0.5)
+        self.assertTrue(os.path.exists(summary), "the run did not finish after the crash")
+        numbers = [int(r["episode"]) for r in rows(csv_path)]
+        self.assertLess(killed_at, episodes, "the kill came after the last episode")
+        self.assertEqual(numbers, list(range(episodes)), "every episode exactly once, in order")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_sim_crash")
+    rostest.rosrun("pro_dueling", "sim_crash", SimCrash)
