@@ -142,9 +142,21 @@ pub struct RosEnv {
     cmd: rosrust::Publisher<Twist>,
     _scan_sub: rosrust::Subscriber,
     _odom_sub: rosrust::Subscriber,
-    /// Scans counted when the current step was sent.
-    sent_at_scan: Option<u64>,
+    /// Scans counted, and the newest scan's stamp (s), when the current step
+    /// was sent.
+    sent_at_scan: Option<(u64, f64)>,
     goal_placed: Option<[f64; 2]>,
+}
+
+/// Why a step's scan stamped `now` (s) cannot follow one stamped `before`:
+/// the simulator's clock went back, so it was restarted (or reset) while the
+/// step was under way.
+fn clock_went_back(before: f64, now: f64) -> Option<String> {
+    (now + 1e-6 < before).then(|| {
+        format!(
+            "the simulator's clock went back from {before:.3} s to {now:.3} s during a step: it was restarted, so this episode cannot go on"
+        )
+    })
 }
 
 fn backend(message: String) -> EnvError {
@@ -390,12 +402,16 @@ impl RobotEnv for RosEnv {
     }
 
     fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), EnvError> {
-        self.sent_at_scan = Some(self.shared.lock().scans);
+        let sent = {
+            let i = self.shared.lock();
+            (i.scans, i.scan.as_ref().map_or(f64::NEG_INFINITY, |s| secs_from_time(s.header.stamp)))
+        };
+        self.sent_at_scan = Some(sent);
         self.send(linear, angular)
     }
 
     fn finish_step(&mut self) -> Result<Observation, EnvError> {
-        let Some(sent) = self.sent_at_scan.take() else {
+        let Some((sent, sent_stamp)) = self.sent_at_scan.take() else {
             return Err(EnvError::InvalidObservation { reason: "finish_step without start_step".into() });
         };
         let lockstep = self.cfg.lockstep;
@@ -408,6 +424,15 @@ impl RobotEnv for RosEnv {
             }
             let stamp = i.scan.as_ref().map_or(f64::INFINITY, |s| secs_from_time(s.header.stamp));
             !lockstep || i.odom.is_some_and(|(t, _)| t >= stamp)
+        })
+        .and_then(|obs| match clock_went_back(sent_stamp, obs.time) {
+            // A simulator that was restarted mid-episode (its supervisor
+            // after a crash) starts again at time 0 with the robot at its
+            // spawn pose: the episode cannot go on. The trainer gives it up
+            // and runs it again, so the crash costs one episode and no
+            // transition spans the jump.
+            Some(message) => Err(backend(message)),
+            None => Ok(obs),
         })
     }
 }
@@ -423,6 +448,15 @@ mod tests {
         assert!(!c.lockstep);
         assert_eq!(c.scan_topic, "scan");
         assert!(serde_yaml_ng::from_str::<RosEnvConfig>("scan_topik: x\n").is_err());
+    }
+
+    #[test]
+    fn a_clock_that_goes_back_is_a_restarted_simulator() {
+        assert_eq!(clock_went_back(12.4, 12.6), None);
+        assert_eq!(clock_went_back(12.4, 12.4), None);
+        assert_eq!(clock_went_back(f64::NEG_INFINITY, 0.0), None);
+        let m = clock_went_back(12.4, 0.0).unwrap();
+        assert!(m.contains("from 12.400 s to 0.000 s") && m.contains("restarted"), "{m}");
     }
 
     #[test]

@@ -13,6 +13,9 @@ import rosgraph
 import rosnode
 import rospy
 import rostest
+from rosgraph_msgs.msg import Log
+
+LOG = []
 
 
 def rows(path):
@@ -49,7 +52,10 @@ class SimCrash(unittest.TestCase):
         episodes = int(rospy.get_param("~episodes"))
         kill_after = int(rospy.get_param("~kill_after_rows"))
         csv_path = os.path.join(run_dir, "episodes.csv")
-
+        # train_node's log lines, as rosout receives them (rosrust publishes
+        # on /rosout; rosout republishes on /rosout_agg).
+        for topic in ("/rosout", "/rosout_agg"):
+            rospy.Subscriber(topic, Log, lambda m: LOG.append(m.msg))
         deadline = time.time() + 120
         while len(rows(csv_path)) < kill_after and time.time() < deadline and not rospy.is_shutdown():
             time.sleep(0.05)
@@ -76,6 +82,11 @@ class SimCrash(unittest.TestCase):
         numbers = [int(r["episode"]) for r in rows(csv_path)]
         self.assertLess(killed_at, episodes, "the kill came after the last episode")
         self.assertEqual(numbers, list(range(episodes)), "every episode exactly once, in order")
+        # The episode the crash cut short was given up (and run again), not
+        # finished on the new simulator with the robot teleported.
+        lost = [m for m in LOG if "lost" in m]
+        self.assertTrue(lost, "train_node logged no lost episode")
+        self.assertTrue(any("restarted" in m or "timed out" in m for m in lost), lost)
 
 
 if __name__ == "__main__":
