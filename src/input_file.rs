@@ -95,6 +95,10 @@ fn apply_env() {
 /// The cap for `kind` now, in bytes.
 pub fn limit(kind: Kind) -> u64 {
     apply_env();
+    current(kind)
+}
+
+fn current(kind: Kind) -> u64 {
     match LIMITS[kind.index()].load(Ordering::Relaxed) {
         0 => kind.default_limit(),
         n => n,
@@ -103,8 +107,7 @@ pub fn limit(kind: Kind) -> u64 {
 
 /// Raises the cap of `kind` to `bytes` (a lower value leaves it as it is).
 pub fn raise_limit(kind: Kind, bytes: u64) {
-    let cur = limit(kind);
-    if bytes > cur {
+    if bytes > current(kind) {
         LIMITS[kind.index()].store(bytes, Ordering::Relaxed);
     }
 }
@@ -112,14 +115,7 @@ pub fn raise_limit(kind: Kind, bytes: u64) {
 /// Raises every cap to at least `bytes`.
 pub fn raise_all(bytes: u64) {
     for k in Kind::ALL {
-        let slot = &LIMITS[k.index()];
-        let cur = match slot.load(Ordering::Relaxed) {
-            0 => k.default_limit(),
-            n => n,
-        };
-        if bytes > cur {
-            slot.store(bytes, Ordering::Relaxed);
-        }
+        raise_limit(k, bytes);
     }
 }
 

@@ -240,7 +240,7 @@ fn check_geometry(f: &XmlFile, shape: Node) -> Result<(), ModelError> {
         "mesh" => {
             f.require_attr(shape, "filename")?;
             if shape.attribute("scale").is_some() {
-                check_attr_numbers(f, shape, "scale", 3, Check::Size)?;
+                check_attr_numbers(f, shape, "scale", 3, Check::Scale)?;
             }
             Ok(())
         }
@@ -257,8 +257,10 @@ enum Check {
     NonNegative,
     /// A pose coordinate or angle: finite and within `limits::MAX_COORD`.
     Coordinate,
-    /// A size, radius, length or scale: positive and within `limits::MAX_EXTENT_M`.
+    /// A size, radius or length: positive and within `limits::MAX_EXTENT_M`.
     Size,
+    /// A mesh scale: non-zero (negative mirrors) and within `limits::MAX_EXTENT_M`.
+    Scale,
 }
 
 /// A required attribute holding `n` numbers that pass `check`.
@@ -273,6 +275,7 @@ fn check_attr_numbers(f: &XmlFile, node: Node, attr: &str, n: usize, check: Chec
                 Check::NonNegative => (x < 0.0).then(|| format!("must not be negative, got {}", super::limits::num(x))),
                 Check::Coordinate => coord_problem(x),
                 Check::Size => size_problem(x),
+                Check::Scale => size_problem(x.abs()),
             });
             match problem {
                 None => Ok(()),
