@@ -120,6 +120,21 @@ struct Inbox {
     /// Stamp (s) and pose of the newest odometry.
     odom: Option<(f64, Pose2)>,
     odoms: u64,
+    /// Set when a scan's stamp is earlier than the one before: the simulator
+    /// was restarted (or reset to time 0), so models placed before (the goal)
+    /// may be gone. Cleared by the next reset.
+    clock_went_back: bool,
+}
+
+impl Inbox {
+    fn record_scan(&mut self, scan: LaserScan) {
+        let before = self.scan.as_ref().map(|s| secs_from_time(s.header.stamp));
+        if before.is_some_and(|b| clock_went_back(b, secs_from_time(scan.header.stamp)).is_some()) {
+            self.clock_went_back = true;
+        }
+        self.scan = Some(scan);
+        self.scans += 1;
+    }
 }
 
 struct Shared {
@@ -175,10 +190,7 @@ impl RosEnv {
         let shared = Arc::new(Shared { inbox: Mutex::new(Inbox::default()), arrived: Condvar::new() });
         let s = Arc::clone(&shared);
         let scan_sub = rosrust::subscribe(&cfg.scan_topic, 10, move |m: LaserScan| {
-            let mut inbox = s.lock();
-            inbox.scan = Some(m);
-            inbox.scans += 1;
-            drop(inbox);
+            s.lock().record_scan(m);
             s.arrived.notify_all();
         })
         .map_err(|e| backend(format!("cannot subscribe to {}: {e}", cfg.scan_topic)))?;
@@ -372,6 +384,10 @@ impl RosEnv {
 impl RobotEnv for RosEnv {
     fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<Observation, EnvError> {
         self.sent_at_scan = None;
+        if std::mem::take(&mut self.shared.lock().clock_went_back) {
+            // A restarted simulator has no goal model: place it again.
+            self.goal_placed = None;
+        }
         self.wait_for_command_subscriber()?;
         if !self.cfg.lockstep {
             self.send(0.0, 0.0)?;
@@ -448,6 +464,23 @@ mod tests {
         assert!(!c.lockstep);
         assert_eq!(c.scan_topic, "scan");
         assert!(serde_yaml_ng::from_str::<RosEnvConfig>("scan_topik: x\n").is_err());
+    }
+
+    #[test]
+    fn the_inbox_notices_a_restarted_simulator() {
+        let scan = |secs: u32| {
+            let mut m = LaserScan::default();
+            m.header.stamp.sec = secs;
+            m
+        };
+        let mut inbox = Inbox::default();
+        inbox.record_scan(scan(3));
+        inbox.record_scan(scan(4));
+        assert!(!inbox.clock_went_back);
+        assert_eq!(inbox.scans, 2);
+        inbox.record_scan(scan(0));
+        assert!(inbox.clock_went_back);
+        assert_eq!(inbox.scans, 3);
     }
 
     #[test]

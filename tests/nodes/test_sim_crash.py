@@ -1,6 +1,15 @@
 #!/usr/bin/python3
-"""Kills sim_node (SIGKILL) in the middle of a training run and checks that
-the run finishes with every episode in episodes.csv exactly once."""
+"""Kills sim_node (SIGKILL) in the middle of a training episode and checks
+that the run finishes with every episode in episodes.csv exactly once and
+that the cut episode was given up.
+
+The kill must land inside an episode: one that lands between two (while
+train_node writes its checkpoint) costs no episode at all, and the first
+version of this test, which killed as soon as a row appeared, failed that
+way on a machine with slow fsync. So the test arms once `kill_after_rows`
+rows are written and kills on the third /cmd_vel after the next row: the
+third step of a fresh episode at the latest, which cannot end it (the task starts 2.2 m
+from the goal in the open; a step moves at most 0.05 m)."""
 
 import csv
 import os
@@ -13,7 +22,10 @@ import rosgraph
 import rosnode
 import rospy
 import rostest
+from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Log
+
+from pd_testlib import gazebo_msgs
 
 LOG = []
 
@@ -62,8 +74,26 @@ class SimCrash(unittest.TestCase):
         self.assertGreaterEqual(len(rows(csv_path)), kill_after, "training did not start")
         old = sim_pid()
         self.assertIsNotNone(old, "no sim_node registered")
-        os.kill(old, signal.SIGKILL)
-        killed_at = len(rows(csv_path))
+        armed_at = len(rows(csv_path))
+        kill = {"commands": 0, "rows": None}
+
+        def on_cmd(_):
+            # Commands counted once the episode after the armed one has
+            # begun; the first ones may be late copies of the last steps before.
+            if kill["rows"] is not None or len(rows(csv_path)) <= armed_at:
+                return
+            kill["commands"] += 1
+            if kill["commands"] == 3:
+                kill["rows"] = len(rows(csv_path))
+                os.kill(old, signal.SIGKILL)
+
+        cmd = rospy.Subscriber("/cmd_vel", Twist, on_cmd)
+        deadline = time.time() + 60
+        while kill["rows"] is None and time.time() < deadline and not rospy.is_shutdown():
+            time.sleep(0.01)
+        cmd.unregister()
+        self.assertIsNotNone(kill["rows"], "no episode began after the armed one")
+        killed_at = kill["rows"]
         # The supervisor starts a new simulator, which registers again.
         deadline = time.time() + 60
         new = None
@@ -87,6 +117,14 @@ class SimCrash(unittest.TestCase):
         lost = [m for m in LOG if "lost" in m]
         self.assertTrue(lost, "train_node logged no lost episode")
         self.assertTrue(any("restarted" in m or "timed out" in m for m in lost), lost)
+        # The restarted simulator started without the goal model; train_node
+        # placed it again (it caches the placement while the clock runs on).
+        _, srv = gazebo_msgs()
+        rospy.wait_for_service("gazebo/get_model_state", timeout=30)
+        goal = rospy.ServiceProxy("gazebo/get_model_state", srv.GetModelState)("goal", "world")
+        self.assertTrue(goal.success, "the restarted simulator has no goal model")
+        self.assertAlmostEqual(goal.pose.position.x, 1.0, places=6)
+        self.assertAlmostEqual(goal.pose.position.y, 0.5, places=6)
 
 
 if __name__ == "__main__":
