@@ -58,8 +58,9 @@ run_one() {
   local t0=$SECONDS
   if $ros; then
     source "$here/scripts/env.sh"
+    source "$here/scripts/lib.sh"
     local port
-    port="$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')"
+    port="$(pd_free_port)"
     # Spawn at the task's start, as train_WORLD.launch does.
     local start
     start="$(/usr/bin/python3 -c 'import sys, yaml

@@ -24,7 +24,9 @@ run_dir="${run_dir:-$here/runs/mixed1_${algorithm}_seed${seed}}"
 # left alone. It is started here rather than by roslaunch: a roslaunch that
 # did not start the master ends by itself once its nodes have (the trainer
 # with its summary, then the simulator), with no REQUIRED-process error.
-port="$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')"
+# shellcheck source=lib.sh
+source "$here/scripts/lib.sh"
+port="$(pd_free_port)"
 export ROS_MASTER_URI="http://localhost:${port}"
 started="$(mktemp)"
 roscore -p "$port" > "$started.roscore.log" 2>&1 &

@@ -43,7 +43,10 @@ for t in "${tests[@]}"; do
   start=$SECONDS
   if timeout 900 rostest --text "$here/tests/$name.test" >"$log" 2>&1 && grep -q "^SUMMARY" "$log" && grep -q "\* RESULT: SUCCESS" "$log"; then
     passed=$((passed + 1))
-    echo "rostest: $name ok ($((SECONDS - start)) s)"
+    # Checks that do not apply to this launch skip visibly (unittest's
+    # "OK (skipped=N)"), never pass silently.
+    skipped="$(sed -n 's/.*OK (skipped=\([0-9]*\)).*/\1/p' "$log" | tail -1)"
+    echo "rostest: $name ok ($((SECONDS - start)) s)${skipped:+, $skipped skipped (see the log)}"
   else
     failed=$((failed + 1)); failures+=("$name")
     echo "rostest: $name FAILED ($((SECONDS - start)) s), log $log:"

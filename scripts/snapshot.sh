@@ -36,8 +36,9 @@ EOF
 )
 [[ "$goal" == "-" ]] && goal=""
 
-free_port() { /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
-port="$(free_port)"
+# shellcheck source=lib.sh
+source "$here/scripts/lib.sh"
+port="$(pd_free_port)"
 export ROS_MASTER_URI="http://localhost:$port"
 work="$(mktemp -d /tmp/pro_dueling_snapshot.XXXXXX)"
 export ROS_HOME="$work" ROS_LOG_DIR="$work/log"
@@ -77,7 +78,7 @@ roslaunch -p "$port" pro_dueling sim.launch world:="$world" rviz:=true mode:=rea
   x:="$x" y:="$y" yaw:="$yaw" ${goal:+goal:="$goal"} >"$work/launch.log" 2>&1 &
 pids+=($!)
 
-# Wait for the simulator, then drive: forward with a gentle left turn.
+# Wait for the simulator, then drive: forward with a gentle right turn (angular z < 0 turns clockwise).
 has_scan() { [[ "$(rostopic list 2>/dev/null || true)" == *$'\n'/scan$'\n'* ]]; }
 for _ in $(seq 1 120); do
   has_scan && break

@@ -7,24 +7,26 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 bash scripts/setup.sh || { echo "test: setup failed"; exit 1; }
 
-failed=0
+# This run's logs, in a folder of its own (two runs never share one).
+logs="$(mktemp -d /tmp/pro_dueling_test.XXXXXX)"
+echo "test: logs in $logs"
+
 echo "== cargo test (release) =="
-cargo test --release 2>&1 | tee /tmp/pro_dueling_cargo_test.log
+cargo test --release 2>&1 | tee "$logs/cargo_test.log"
 cargo_rc=${PIPESTATUS[0]}
-cargo_passed=$(grep -Eo '[0-9]+ passed' /tmp/pro_dueling_cargo_test.log | awk '{s+=$1} END {print s+0}')
-cargo_failed=$(grep -Eo '[0-9]+ failed' /tmp/pro_dueling_cargo_test.log | awk '{s+=$1} END {print s+0}')
+cargo_passed=$(grep -Eo '[0-9]+ passed' "$logs/cargo_test.log" | awk '{s+=$1} END {print s+0}')
+cargo_failed=$(grep -Eo '[0-9]+ failed' "$logs/cargo_test.log" | awk '{s+=$1} END {print s+0}')
 if [[ $cargo_rc -ne 0 && $cargo_failed -eq 0 ]]; then cargo_failed=1; fi
 
-ros_passed=0; ros_failed=0
-if [[ -x scripts/rostest.sh ]]; then
-  echo "== rostest =="
-  bash scripts/rostest.sh 2>&1 | tee /tmp/pro_dueling_rostest.log
-  ros_rc=${PIPESTATUS[0]}
-  ros_passed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' /tmp/pro_dueling_rostest.log | tail -1)
-  ros_failed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' /tmp/pro_dueling_rostest.log | tail -1)
-  ros_passed=${ros_passed:-0}; ros_failed=${ros_failed:-0}
-  if [[ $ros_rc -ne 0 && $ros_failed -eq 0 ]]; then ros_failed=1; fi
-fi
+# Always run (through bash, so a lost execute bit does not matter); a
+# missing script or one that prints no count is a failure, never a skip.
+echo "== rostest =="
+bash scripts/rostest.sh 2>&1 | tee "$logs/rostest.log"
+ros_rc=${PIPESTATUS[0]}
+ros_passed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' "$logs/rostest.log" | tail -1)
+ros_failed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' "$logs/rostest.log" | tail -1)
+ros_passed=${ros_passed:-0}; ros_failed=${ros_failed:-0}
+if [[ $ros_rc -ne 0 && $ros_failed -eq 0 ]] || [[ $ros_passed -eq 0 && $ros_failed -eq 0 ]]; then ros_failed=1; fi
 
 total_passed=$((cargo_passed + ros_passed))
 total_failed=$((cargo_failed + ros_failed))

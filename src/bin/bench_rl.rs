@@ -164,6 +164,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    pro_dueling::cli_log::init("bench_rl");
     if let Err(e) = run() {
         eprintln!("bench_rl: {e:#}");
         std::process::exit(1);

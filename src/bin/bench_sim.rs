@@ -166,6 +166,7 @@ fn run() -> Result<()> {
 }
 
 fn main() {
+    pro_dueling::cli_log::init("bench_sim");
     if let Err(e) = run() {
         eprintln!("bench_sim: {e:#}");
         std::process::exit(1);

@@ -422,6 +422,7 @@ fn run() -> Result<()> {
 }
 
 fn main() {
+    pro_dueling::cli_log::init("pd_report");
     if let Err(e) = run() {
         eprintln!("pd_report: {e:#}");
         std::process::exit(1);

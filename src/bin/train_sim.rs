@@ -44,20 +44,24 @@ use anyhow::{anyhow, bail, Context, Result};
 use pro_dueling::model::{self, ModelSearchPath, Pose2, TaskSpec};
 use pro_dueling::report::{self, PathRecord, RunDir};
 use pro_dueling::rl::sim_env::{SimEnv, SimEnvConfig};
-use pro_dueling::rl::{Algorithm, EnvError, Observation, RlConfig, RobotEnv, Task, Trainer};
+use pro_dueling::rl::{Algorithm, EnvError, Observation, RewardKind, RlConfig, RobotEnv, Task, Trainer};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use pro_dueling::ros::navigate::{load_policy, NavStep, Navigator, NavigatorConfig};
+use pro_dueling::nav::{load_policy, NavOutcome, NavStep, Navigator, NavigatorConfig};
 use pro_dueling::sim::{SimConfig, Simulator};
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 /// Mixed into the seed of the validation tasks, so they differ from the
 /// training tasks of the same seed.
 const VALIDATION_SEED: u64 = 0x005E_ED0F_7E57;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+/// The package folder, found once at start-up ([`model::package_root`]).
+static ROOT: OnceLock<PathBuf> = OnceLock::new();
+
+fn root() -> &'static Path {
+    ROOT.get().expect("main sets the package root before anything else")
 }
 
 /// `--key value` pairs after the subcommand.
@@ -91,11 +95,11 @@ fn task(name: &str, file: Option<&String>) -> Result<TaskSpec> {
 }
 
 fn simulator(task: &TaskSpec, seed: u64) -> Result<Simulator> {
-    simulator_in(&task.world_path(&root()), task.start_pose(), seed)
+    simulator_in(&task.world_path(root()), task.start_pose(), seed)
 }
 
 fn simulator_in(world: &std::path::Path, spawn: Pose2, seed: u64) -> Result<Simulator> {
-    let search = ModelSearchPath::from_env(&root());
+    let search = ModelSearchPath::from_env(root());
     let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
     let world = model::load_world(world, &search)?;
     let cfg = SimConfig { seed, spawn, ..SimConfig::default() };
@@ -247,10 +251,10 @@ impl RobotEnv for RandomTasks {
 /// The world of a task, or a world of `worlds/` by name.
 fn arena(name: &str, seed: u64) -> Result<Arena> {
     let path = match task(name, None) {
-        Ok(t) => t.world_path(&root()),
-        Err(_) => pro_dueling::ros::params::resolve_world(name, &root()),
+        Ok(t) => t.world_path(root()),
+        Err(_) => model::resolve_world(name, root()),
     };
-    let search = ModelSearchPath::from_env(&root());
+    let search = ModelSearchPath::from_env(root());
     let world = model::load_world(&path, &search)?;
     let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
     for f in world.footprint_2d() {
@@ -276,10 +280,10 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     // train.launch does with its one `seed` argument.
     let sim_seed: u64 = parse(o, "sim-seed", seed)?;
     if let Some(a) = o.get("algorithm") {
-        cfg.agent.algorithm = serde_yaml_ng::from_str::<Algorithm>(a).map_err(|e| anyhow!("--algorithm {a:?}: {e}"))?;
+        cfg.agent.algorithm = a.parse::<Algorithm>().map_err(|e| anyhow!("--algorithm: {e}"))?;
     }
     if let Some(r) = o.get("reward") {
-        cfg.reward.kind = Some(serde_yaml_ng::from_str(r).map_err(|e| anyhow!("--reward {r:?} (paper or sparse): {e}"))?);
+        cfg.reward.kind = Some(r.parse::<RewardKind>().map_err(|e| anyhow!("--reward: {e}"))?);
     }
     if o.contains_key("random-tasks") {
         // Greedy runs of the fixed task mean nothing on random tasks;
@@ -321,8 +325,8 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
         if o.contains_key("random-tasks") {
             bail!("reward.shaping needs one task's map; it does not work with --random-tasks");
         }
-        let search = ModelSearchPath::from_env(&root());
-        let world = model::load_world(&spec.world_path(&root()), &search)?;
+        let search = ModelSearchPath::from_env(root());
+        let world = model::load_world(&spec.world_path(root()), &search)?;
         let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
         trainer.set_shaping_field(pro_dueling::rl::shaping_field(&cfg, &world, spec.goal, robot.footprint_radius()));
     }
@@ -412,8 +416,8 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     run.write_eval_path(&PathRecord::from(&eval))?;
     // The 2D map (plots, lower bound), summary.json and plots, as train_node
     // writes them.
-    let search = ModelSearchPath::from_env(&root());
-    let world = model::load_world(&spec.world_path(&root()), &search)?;
+    let search = ModelSearchPath::from_env(root());
+    let world = model::load_world(&spec.world_path(root()), &search)?;
     let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
     run.write_world(&report::WorldMap2d::from_task(&world, &spec, robot.footprint_radius(), cfg.reward.goal_distance))?;
     let (loaded, _) = report::finish_run(&out, &report::ReportOptions::default())?;
@@ -460,13 +464,13 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
         },
     };
     let world = match o.get("world") {
-        None => spec.world_path(&root()),
-        Some(w) => pro_dueling::ros::params::resolve_world(w, &root()),
+        None => spec.world_path(root()),
+        Some(w) => model::resolve_world(w, root()),
     };
     let spawn_after: u32 = parse(o, "spawn-after", 10)?;
     let max_steps: u32 = parse(o, "max-steps", 1000)?;
     let seed: u64 = parse(o, "seed", 0)?;
-    let (policy, path) = load_policy(model, &root())?;
+    let (policy, path) = load_policy(model, root())?;
     let tolerance = policy.config().reward.goal_distance;
     let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps });
     let mut env = SimEnv::new(simulator_in(&world, start, seed)?, SimEnvConfig::default())?;
@@ -511,7 +515,7 @@ fn validate(o: &HashMap<String, String>) -> Result<()> {
     let arenas = list.split(',').map(|a| arena(a.trim(), seed ^ VALIDATION_SEED)).collect::<Result<Vec<_>>>()?;
     let mut env = RandomTasks::new(arenas, seed ^ VALIDATION_SEED);
     env.freeze(n)?;
-    let (policy, _) = load_policy(model, &root())?;
+    let (policy, _) = load_policy(model, root())?;
     let tolerance = policy.config().reward.goal_distance;
     let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps });
     let (mut letters, mut goals) = (String::new(), 0);
@@ -525,7 +529,7 @@ fn validate(o: &HashMap<String, String>) -> Result<()> {
                 None => bail!("navigator idle during a run"),
             }
         };
-        goals += usize::from(r.outcome == pro_dueling::ros::navigate::NavOutcome::Goal);
+        goals += usize::from(r.outcome == NavOutcome::Goal);
         letters.push(r.outcome.as_str().chars().next().unwrap_or('?').to_ascii_uppercase());
     }
     println!("{goals}/{n} goals: {letters}");
@@ -533,7 +537,17 @@ fn validate(o: &HashMap<String, String>) -> Result<()> {
 }
 
 fn main() {
+    pro_dueling::cli_log::init("pd_train_sim");
     let args: Vec<String> = std::env::args().skip(1).collect();
+    match model::package_root() {
+        Ok(dir) => {
+            ROOT.set(dir).expect("set once");
+        }
+        Err(e) => {
+            eprintln!("pd_train_sim: {e}");
+            std::process::exit(1);
+        }
+    }
     let result = match args.first().map(String::as_str) {
         Some("train") => options(&args[1..]).and_then(|o| train(&o)),
         Some("drive") => options(&args[1..]).and_then(|o| drive(&o)),

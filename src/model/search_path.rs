@@ -91,7 +91,7 @@ fn split_path_var(var: &str) -> Vec<PathBuf> {
 }
 
 /// The `<name>` of the package.xml in `dir`, if there is a readable one.
-fn package_name(dir: &Path) -> Option<String> {
+pub(crate) fn package_name(dir: &Path) -> Option<String> {
     let text = std::fs::read_to_string(dir.join("package.xml")).ok()?;
     let doc = roxmltree::Document::parse(&text).ok()?;
     let name = doc

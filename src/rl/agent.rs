@@ -60,6 +60,9 @@ impl Algorithm {
         }
     }
 
+    /// Every algorithm, in the order the docs list them.
+    pub const ALL: [Algorithm; 4] = [Algorithm::ProDueling, Algorithm::Dqn, Algorithm::Dueling, Algorithm::Per];
+
     /// The config name (`dqn`, `pro_dueling`, ...).
     pub fn as_str(self) -> &'static str {
         match self {
@@ -68,6 +71,19 @@ impl Algorithm {
             Algorithm::Dueling => "dueling",
             Algorithm::Per => "per",
         }
+    }
+}
+
+/// The config name, as [`Algorithm::as_str`] writes it (`~algorithm`,
+/// `--algorithm`); the error lists the names.
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Algorithm::ALL.into_iter().find(|a| a.as_str() == s).ok_or_else(|| {
+            let names: Vec<&str> = Algorithm::ALL.iter().map(|a| a.as_str()).collect();
+            format!("'{}' is not one of {}", crate::input_file::clip(s, 40), names.join(", "))
+        })
     }
 }
 
@@ -555,6 +571,16 @@ impl Agent {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn algorithm_names_round_trip_and_match_serde() {
+        for a in Algorithm::ALL {
+            assert_eq!(a.as_str().parse::<Algorithm>(), Ok(a));
+            assert_eq!(serde_yaml_ng::from_str::<Algorithm>(a.as_str()).unwrap(), a);
+        }
+        let e = "ddqn".parse::<Algorithm>().unwrap_err();
+        assert_eq!(e, "'ddqn' is not one of pro_dueling, dqn, dueling, per");
+    }
 
     fn small(algorithm: Algorithm) -> AgentConfig {
         AgentConfig {

@@ -37,6 +37,32 @@ pub enum RewardKind {
     Sparse,
 }
 
+impl RewardKind {
+    /// Both kinds.
+    pub const ALL: [RewardKind; 2] = [RewardKind::Paper, RewardKind::Sparse];
+
+    /// The config name (`paper`, `sparse`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RewardKind::Paper => "paper",
+            RewardKind::Sparse => "sparse",
+        }
+    }
+}
+
+/// The config name, as [`RewardKind::as_str`] writes it (`~reward`,
+/// `--reward`); the error lists the names.
+impl std::str::FromStr for RewardKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        RewardKind::ALL
+            .into_iter()
+            .find(|k| k.as_str() == s)
+            .ok_or_else(|| format!("'{}' is not one of paper, sparse", crate::input_file::clip(s, 40)))
+    }
+}
+
 /// Reward values and thresholds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -209,6 +235,15 @@ impl RewardConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn reward_names_round_trip_and_match_serde() {
+        for k in RewardKind::ALL {
+            assert_eq!(k.as_str().parse::<RewardKind>(), Ok(k));
+            assert_eq!(serde_yaml_ng::from_str::<RewardKind>(k.as_str()).unwrap(), k);
+        }
+        assert_eq!("dense".parse::<RewardKind>().unwrap_err(), "'dense' is not one of paper, sparse");
+    }
 
     fn f(d: f64, theta: f64, min: f32) -> Features {
         Features {

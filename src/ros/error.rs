@@ -42,6 +42,23 @@ impl From<crate::model::ModelError> for RosError {
     }
 }
 
+impl From<crate::model::PackageNotFound> for RosError {
+    fn from(e: crate::model::PackageNotFound) -> Self {
+        RosError::Param { name: "~package_root".into(), reason: e.to_string() }
+    }
+}
+
+impl From<crate::nav::NavError> for RosError {
+    fn from(e: crate::nav::NavError) -> Self {
+        use crate::nav::NavError;
+        match e {
+            NavError::Param { name, reason } => RosError::Param { name, reason },
+            NavError::File { path, reason } => RosError::File { path, reason },
+            NavError::Rl(e) => RosError::Rl(e),
+        }
+    }
+}
+
 impl From<crate::sim::SimError> for RosError {
     fn from(e: crate::sim::SimError) -> Self {
         RosError::Sim(Box::new(e))

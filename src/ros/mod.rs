@@ -2,11 +2,11 @@
 //! simulator node's publishers and services, and `navigate_node`. Nothing
 //! below `src/ros/` sees a ROS type.
 
-pub mod bench;
 pub mod convert;
 pub mod env_client;
 pub mod error;
 pub mod gazebo_msgs;
+pub mod logger;
 pub mod loopback;
 pub mod markers;
 pub mod navigate;

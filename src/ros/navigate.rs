@@ -17,7 +17,7 @@
 //! # Loop
 //!
 //! Each scan is paired with the odometry of the same instant (see
-//! [`pairing`]), turned into an [`Observation`] and given to the
+//! [`crate::nav::pairing`]), turned into an [`Observation`] and given to the
 //! [`Navigator`], whose command is published at once. That works in every
 //! `sim_node` mode: in realtime the simulator holds the command until the
 //! next scan; in lockstep the command is what advances the simulator by one
@@ -34,22 +34,16 @@
 //! that a goal clicked later starts from it at once: in lockstep nothing
 //! else would come.
 
-pub mod model_file;
-pub mod navigator;
-pub mod pairing;
-pub mod params;
-
-pub use model_file::{load_policy, resolve_model};
-pub use navigator::{NavOutcome, NavResult, NavStep, Navigator, NavigatorConfig};
-pub use pairing::{PairQuality, Pairing, ScanData, StampedPose};
-pub use params::NavigateParams;
-
 use super::convert::{isometry_from_pose, pose2_from_isometry, pose_from_pose2, time_from_secs};
 use super::error::RosError;
 use super::gazebo_msgs::{SpawnModel, SpawnModelReq};
 use super::publish::Outlet;
 use super::throttle::Throttle;
 use crate::model::{self, AlgorithmPair, ObstacleSpec, Pose2, TaskSpec};
+use crate::nav::{
+    check_result_file, load_policy, NavResult, NavStep, NavigateParams, Navigator, NavigatorConfig,
+    PairQuality, Pairing, ScanData, StampedPose,
+};
 use crate::report::{self, PathRecord};
 use crate::rl::Observation;
 use rosrust_msg::geometry_msgs::{PoseStamped, Twist};
@@ -128,14 +122,15 @@ pub fn run() -> Result<(), RosError> {
         let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311/".into());
         RosError::ros("connect to the ROS master at", &master, e)
     })?;
-    let (params, unknown) = NavigateParams::from_value(private_params())?;
+    super::logger::install();
+    let (params, unknown) = NavigateParams::from_value(super::params::private_params())?;
     for key in unknown {
         rosrust::ros_warn!("navigate_node: unknown parameter ~{} ignored", key);
     }
-    let root = params.package_root();
-    params::check_result_file(&params, &root)?;
+    let root = params.package_root()?;
+    check_result_file(&params, &root)?;
     let (policy, model_path) = load_policy(&params.model, &root)?;
-    let task = load_task(&params)?;
+    let task = load_task(&params, &root)?;
     let cfg = NavigatorConfig {
         goal_tolerance: params.goal_tolerance.unwrap_or(policy.config().reward.goal_distance),
         max_steps: params.max_steps,
@@ -149,23 +144,17 @@ pub fn run() -> Result<(), RosError> {
     );
     let (tx, rx) = mpsc::channel();
     let _subscriptions = subscribe(&params, &tx)?;
-    let mut node = NavigateNode::new(params, Navigator::new(policy, cfg), model_path, task)?;
+    let mut node = NavigateNode::new(params, root, Navigator::new(policy, cfg), model_path, task)?;
     node.run(&rx)
 }
 
-fn private_params() -> serde_json::Value {
-    // `~` holds nothing (an error from the master) when no parameter is set.
-    rosrust::param("~")
-        .and_then(|p| p.get::<serde_json::Value>().ok())
-        .unwrap_or(serde_json::Value::Null)
-}
 
 /// The task `~task` names in `~tasks_file`, if any.
-fn load_task(params: &NavigateParams) -> Result<Option<TaskSpec>, RosError> {
+fn load_task(params: &NavigateParams, package_root: &Path) -> Result<Option<TaskSpec>, RosError> {
     if params.task.is_empty() {
         return Ok(None);
     }
-    let path = params.tasks_path();
+    let path = params.tasks_path(package_root);
     let tasks = model::load_tasks(&path)?;
     match model::find_task(&tasks, &params.task) {
         Some(t) => Ok(Some(t.clone())),
@@ -238,6 +227,8 @@ fn subscribe(params: &NavigateParams, tx: &Sender<Event>) -> Result<Vec<rosrust:
 /// The node's state, owned by the main thread.
 struct NavigateNode {
     params: NavigateParams,
+    /// The package folder relative names are resolved against.
+    package_root: PathBuf,
     nav: Navigator,
     model_path: PathBuf,
     task: Option<TaskSpec>,
@@ -267,7 +258,13 @@ struct NavigateNode {
 }
 
 impl NavigateNode {
-    fn new(params: NavigateParams, nav: Navigator, model_path: PathBuf, task: Option<TaskSpec>) -> Result<Self, RosError> {
+    fn new(
+        params: NavigateParams,
+        package_root: PathBuf,
+        nav: Navigator,
+        model_path: PathBuf,
+        task: Option<TaskSpec>,
+    ) -> Result<Self, RosError> {
         let cmd_vel = rosrust::publish::<Twist>(&params.cmd_vel_topic, 10)
             .map_err(|e| RosError::ros("advertise", &params.cmd_vel_topic, e))?;
         let to_spawn = match (&task, params.spawn_obstacles) {
@@ -292,6 +289,7 @@ impl NavigateNode {
             bad_warning: Throttle::new(Duration::from_secs(5)),
             clearance_logged: false,
             finished: false,
+            package_root,
             params,
             nav,
             model_path,
@@ -573,7 +571,7 @@ impl NavigateNode {
         })?;
         self.result_out.publish_with(|_| StringMsg { data: json.clone() })?;
         if !self.params.result_file.is_empty() {
-            let file = params::resolve_relative(&self.params.result_file, &self.params.package_root());
+            let file = model::resolve_relative(&self.params.result_file, &self.package_root);
             write_result(&file, &json, &report, &path)?;
             rosrust::ros_info!("navigate_node: result written to {}", file.display());
         }

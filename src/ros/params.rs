@@ -237,14 +237,10 @@ impl SimNodeParams {
             .unwrap_or(DEFAULT_CONTROL_PERIOD)
     }
 
-    /// The package root: `~package_root`, else the folder this crate was
-    /// built from.
-    pub fn package_root(&self) -> PathBuf {
-        if self.package_root.is_empty() {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        } else {
-            PathBuf::from(&self.package_root)
-        }
+    /// The package root: `~package_root`, else found at run time
+    /// ([`crate::model::package_root`]).
+    pub fn package_root(&self) -> Result<PathBuf, RosError> {
+        Ok(crate::model::package_root_or(&self.package_root)?)
     }
 
     /// The simulator options: `~sim` with `~seed` and the spawn pose applied.
@@ -256,10 +252,18 @@ impl SimNodeParams {
         }
     }
 
-    /// The world file `~world` names; see [`resolve_world`].
-    pub fn world_path(&self) -> PathBuf {
-        resolve_world(&self.world, &self.package_root())
+    /// The world file `~world` names; see [`crate::model::resolve_world`].
+    pub fn world_path(&self, package_root: &Path) -> PathBuf {
+        crate::model::resolve_world(&self.world, package_root)
     }
+}
+
+/// The node's private parameters (`~`) as one JSON tree; `Null` when none
+/// is set (the master answers `~` with an error then).
+pub fn private_params() -> serde_json::Value {
+    rosrust::param("~")
+        .and_then(|p| p.get::<serde_json::Value>().ok())
+        .unwrap_or(serde_json::Value::Null)
 }
 
 /// The first parameter that fails to deserialise on its own (serde's
@@ -282,33 +286,6 @@ fn known_keys() -> Vec<String> {
     // Not serialisable (SimConfig only deserialises), so listed by hand.
     keys.push("sim".to_string());
     keys
-}
-
-/// Turns a `world:=` argument into a file: a bare name (no `/`, no
-/// extension) is looked up as `worlds/NAME.world`, then `worlds/NAME.sdf`,
-/// then `worlds/NAME.yaml` under `package_root`; anything else is a path,
-/// taken as given if it exists and otherwise relative to `package_root`
-/// (roslaunch starts nodes in `~/.ros`, so relative paths rarely mean the
-/// current folder). A name that matches nothing maps to the `.world` file, so
-/// the error names the file that was expected.
-pub fn resolve_world(world: &str, package_root: &Path) -> PathBuf {
-    let as_path = Path::new(world);
-    let bare = !world.contains('/') && as_path.extension().is_none();
-    if bare {
-        let dir = package_root.join("worlds");
-        for ext in ["world", "sdf", "yaml"] {
-            let candidate = dir.join(format!("{world}.{ext}"));
-            if candidate.is_file() {
-                return candidate;
-            }
-        }
-        return dir.join(format!("{world}.world"));
-    }
-    if as_path.is_absolute() || as_path.exists() {
-        as_path.to_path_buf()
-    } else {
-        package_root.join(as_path)
-    }
 }
 
 #[cfg(test)]
@@ -363,18 +340,6 @@ mod tests {
         assert!((p.control_period(Some(10.0)) - 0.1).abs() < 1e-15);
         assert_eq!(p.control_period(None), DEFAULT_CONTROL_PERIOD);
         assert_eq!(p.control_period(Some(0.0)), DEFAULT_CONTROL_PERIOD);
-    }
-
-    #[test]
-    fn worlds_resolve_by_name_or_path() {
-        let dir = std::env::temp_dir().join(format!("pd_params_{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("worlds")).unwrap();
-        std::fs::write(dir.join("worlds/maze.yaml"), "image: m.pgm\n").unwrap();
-        assert_eq!(resolve_world("maze", &dir), dir.join("worlds/maze.yaml"));
-        assert_eq!(resolve_world("nothing", &dir), dir.join("worlds/nothing.world"));
-        assert_eq!(resolve_world("/abs/a.world", &dir), PathBuf::from("/abs/a.world"));
-        assert_eq!(resolve_world("worlds/x.world", &dir), dir.join("worlds/x.world"));
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

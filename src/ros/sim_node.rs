@@ -125,17 +125,18 @@ pub fn run() -> Result<(), RosError> {
         let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311/".into());
         RosError::ros("connect to the ROS master at", &master, e)
     })?;
-    let (params, unknown) = SimNodeParams::from_value(private_params())?;
+    super::logger::install();
+    let (params, unknown) = SimNodeParams::from_value(super::params::private_params())?;
     for key in unknown {
         rosrust::ros_warn!("sim_node: unknown parameter ~{} ignored", key);
     }
     if params.max_file_mb > 0.0 {
         crate::input_file::raise_all((params.max_file_mb * 1024.0 * 1024.0).min(u64::MAX as f64) as u64);
     }
-    let package_root = params.package_root();
+    let package_root = params.package_root()?;
     let search = ModelSearchPath::from_env(&package_root);
     let robot = load_robot(&params, &search)?;
-    let world_path = params.world_path();
+    let world_path = params.world_path(&package_root);
     if !world_path.is_file() {
         return Err(RosError::File {
             path: world_path,
@@ -202,12 +203,6 @@ impl ClientWatch {
     }
 }
 
-fn private_params() -> serde_json::Value {
-    // `~` holds nothing (an error from the master) when no parameter is set.
-    rosrust::param("~")
-        .and_then(|p| p.get::<serde_json::Value>().ok())
-        .unwrap_or(serde_json::Value::Null)
-}
 
 fn load_robot(params: &SimNodeParams, search: &ModelSearchPath) -> Result<Robot, RosError> {
     if !params.robot.is_empty() {

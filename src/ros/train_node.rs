@@ -59,7 +59,7 @@ pub struct TrainNodeParams {
     pub plots: bool,
     /// The environment client (default: see [`RosEnvConfig`]).
     pub env: RosEnvConfig,
-    /// Package root (default: the folder this crate was built from).
+    /// Package root (default: found at run time, see `model::package_root`).
     pub package_root: String,
 }
 
@@ -86,20 +86,18 @@ impl Default for TrainNodeParams {
 }
 
 impl TrainNodeParams {
-    fn package_root(&self) -> PathBuf {
-        if self.package_root.is_empty() {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        } else {
-            PathBuf::from(&self.package_root)
-        }
+    /// `~package_root`, else found at run time ([`model::package_root`]).
+    fn package_root(&self) -> anyhow::Result<PathBuf> {
+        model::package_root_or(&self.package_root).context("parameter ~package_root")
     }
+}
 
-    fn or_default(&self, value: &str, default: &str) -> PathBuf {
-        if value.is_empty() {
-            self.package_root().join(default)
-        } else {
-            PathBuf::from(value)
-        }
+/// `value` as a path, or `default` under the package root when empty.
+fn or_default(root: &Path, value: &str, default: &str) -> PathBuf {
+    if value.is_empty() {
+        root.join(default)
+    } else {
+        PathBuf::from(value)
     }
 }
 
@@ -116,8 +114,8 @@ pub struct ResolvedRun {
 }
 
 /// Builds the learner configuration from the file and the overrides.
-pub fn resolve_config(params: &TrainNodeParams, task: &TaskSpec) -> anyhow::Result<(RlConfig, u32)> {
-    let path = params.or_default(&params.config, "config/agent.yaml");
+pub fn resolve_config(params: &TrainNodeParams, root: &Path, task: &TaskSpec) -> anyhow::Result<(RlConfig, u32)> {
+    let path = or_default(root, &params.config, "config/agent.yaml");
     // Parsed without resolving: the reward kind left open in the file must
     // follow the algorithm chosen here.
     let text = crate::input_file::read_text(&path, crate::input_file::Kind::Yaml)
@@ -125,20 +123,10 @@ pub fn resolve_config(params: &TrainNodeParams, task: &TaskSpec) -> anyhow::Resu
     let mut cfg: RlConfig = serde_yaml_ng::from_str(&text)
         .map_err(|e| RlError::ConfigParse { path: path.clone(), message: e.to_string() })?;
     if !params.algorithm.is_empty() {
-        cfg.agent.algorithm = match params.algorithm.as_str() {
-            "pro_dueling" => Algorithm::ProDueling,
-            "dqn" => Algorithm::Dqn,
-            "dueling" => Algorithm::Dueling,
-            "per" => Algorithm::Per,
-            other => bail!("parameter ~algorithm: '{other}' is not one of pro_dueling, dqn, dueling, per"),
-        };
+        cfg.agent.algorithm = params.algorithm.parse::<Algorithm>().map_err(|e| anyhow!("parameter ~algorithm: {e}"))?;
     }
     if !params.reward.is_empty() {
-        cfg.reward.kind = Some(match params.reward.as_str() {
-            "paper" => RewardKind::Paper,
-            "sparse" => RewardKind::Sparse,
-            other => bail!("parameter ~reward: '{other}' is not one of paper, sparse"),
-        });
+        cfg.reward.kind = Some(params.reward.parse::<RewardKind>().map_err(|e| anyhow!("parameter ~reward: {e}"))?);
     }
     if params.seed >= 0 {
         cfg.agent.seed = params.seed as u64;
@@ -152,11 +140,6 @@ pub fn resolve_config(params: &TrainNodeParams, task: &TaskSpec) -> anyhow::Resu
     Ok((cfg, episodes))
 }
 
-fn private_params() -> serde_json::Value {
-    rosrust::param("~")
-        .and_then(|p| p.get::<serde_json::Value>().ok())
-        .unwrap_or(serde_json::Value::Null)
-}
 
 fn unknown_keys(value: &serde_json::Value) -> Vec<String> {
     let known = match serde_json::to_value(TrainNodeParams::default()) {
@@ -176,7 +159,8 @@ pub fn run() -> anyhow::Result<()> {
         let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311/".into());
         anyhow!("cannot connect to the ROS master at {master}: {e}")
     })?;
-    let raw = match private_params() {
+    super::logger::install();
+    let raw = match super::params::private_params() {
         serde_json::Value::Null => serde_json::json!({}),
         v => v,
     };
@@ -185,8 +169,8 @@ pub fn run() -> anyhow::Result<()> {
     }
     let params: TrainNodeParams =
         serde_json::from_value(raw).map_err(|e| anyhow!("parameters of train_node (~): {e}"))?;
-    let root = params.package_root();
-    let tasks_path = params.or_default(&params.tasks_file, "config/tasks.yaml");
+    let root = params.package_root()?;
+    let tasks_path = or_default(&root, &params.tasks_file, "config/tasks.yaml");
     let tasks = model::load_tasks(&tasks_path)?;
     let spec = model::find_task(&tasks, &params.task)
         .ok_or_else(|| {
@@ -194,7 +178,7 @@ pub fn run() -> anyhow::Result<()> {
             anyhow!("parameter ~task: no task '{}' in {} (tasks: {})", params.task, tasks_path.display(), names.join(", "))
         })?
         .clone();
-    let (cfg, episodes) = resolve_config(&params, &spec)?;
+    let (cfg, episodes) = resolve_config(&params, &root, &spec)?;
     let algorithm = cfg.agent.algorithm.as_str().to_string();
     let seed = cfg.agent.seed;
     let run_dir = if params.run_dir.is_empty() {
@@ -206,7 +190,7 @@ pub fn run() -> anyhow::Result<()> {
 
     let search = ModelSearchPath::from_env(&root);
     let world = model::load_world(&spec.world_path(&root), &search)?;
-    let robot_path = params.or_default(&params.robot, "urdf/pro_dueling_burger.urdf");
+    let robot_path = or_default(&root, &params.robot, "urdf/pro_dueling_burger.urdf");
     let robot = model::load_robot_with(&robot_path, &search)?;
     let (mut trainer, mut run) = if params.resume && ckpt.is_file() {
         let trainer = Trainer::resume(&ckpt)?;
@@ -371,8 +355,12 @@ pub fn default_run_dir(root: &Path, task: &str, algorithm: &str, seed: u64) -> P
 mod tests {
     use super::*;
 
+    fn root() -> &'static Path {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+    }
+
     fn spec(episodes: u32) -> TaskSpec {
-        let tasks = model::load_tasks(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/tasks.yaml")).unwrap();
+        let tasks = model::load_tasks(&root().join("config/tasks.yaml")).unwrap();
         let mut t = model::find_task(&tasks, "mixed1").unwrap().clone();
         t.episodes = episodes;
         t
@@ -381,25 +369,25 @@ mod tests {
     #[test]
     fn overrides_apply_and_bad_values_name_the_parameter() {
         let mut p = TrainNodeParams { algorithm: "dqn".into(), seed: 5, ..Default::default() };
-        let (cfg, episodes) = resolve_config(&p, &spec(500)).unwrap();
+        let (cfg, episodes) = resolve_config(&p, root(), &spec(500)).unwrap();
         assert_eq!(cfg.agent.algorithm, Algorithm::Dqn);
         assert_eq!(cfg.agent.seed, 5);
         assert_eq!(episodes, 500);
         assert_eq!(cfg.reward_kind(), RewardKind::Sparse);
         p.reward = "paper".into();
         p.episodes = 7;
-        let (cfg, episodes) = resolve_config(&p, &spec(500)).unwrap();
+        let (cfg, episodes) = resolve_config(&p, root(), &spec(500)).unwrap();
         assert_eq!(cfg.reward_kind(), RewardKind::Paper);
         assert_eq!(episodes, 7);
         p.algorithm = "ddqn".into();
-        let e = resolve_config(&p, &spec(500)).unwrap_err().to_string();
+        let e = resolve_config(&p, root(), &spec(500)).unwrap_err().to_string();
         assert!(e.contains("~algorithm") && e.contains("ddqn"), "{e}");
         p.algorithm.clear();
         p.episodes = 0;
-        let e = resolve_config(&p, &spec(0)).unwrap_err().to_string();
+        let e = resolve_config(&p, root(), &spec(0)).unwrap_err().to_string();
         assert!(e.contains("~episodes"), "{e}");
         p.config = "/nonexistent/agent.yaml".into();
-        let e = resolve_config(&p, &spec(10)).unwrap_err().to_string();
+        let e = resolve_config(&p, root(), &spec(10)).unwrap_err().to_string();
         assert!(e.contains("/nonexistent/agent.yaml"), "{e}");
     }
 

@@ -81,7 +81,7 @@ class Navigate(unittest.TestCase):
 
     def test_goal_in_another_frame_is_refused(self):
         if self.refused_goal_moved is None:
-            return
+            self.skipTest("~send_goal is not set: this launch gives the goal as a parameter")
         self.assertEqual(self.refused_goal_moved, 0, "a goal in base_link made the robot move")
 
     def final_path(self):
@@ -139,7 +139,7 @@ class Navigate(unittest.TestCase):
     def test_result_file(self):
         path = rospy.get_param("~result_file", "")
         if not path:
-            return
+            self.skipTest("~result_file is not set: this launch writes no result file")
         with open(path) as f:
             self.assertEqual(json.load(f), self.result)
         csv = path[: -len(".json")] + "_path.csv"

@@ -14,8 +14,8 @@
 //! answer arrives (the scan, or with `--odom` the scan and the odometry), so
 //! the ratio is the share of the transport's speed that the simulator keeps.
 
-use super::error::RosError;
-use super::publish::Outlet;
+use pro_dueling::ros::publish::Outlet;
+use pro_dueling::ros::RosError;
 use rosrust_msg::geometry_msgs::Twist;
 use rosrust_msg::sensor_msgs::LaserScan;
 use std::net::{TcpListener, TcpStream};
@@ -125,11 +125,6 @@ pub struct BenchReport {
 }
 
 impl BenchReport {
-    /// Best round of a loop.
-    pub fn best(list: &[Timings]) -> Option<&Timings> {
-        list.iter().max_by(|a, b| a.rate().total_cmp(&b.rate()))
-    }
-
     /// Round trips per second over all rounds of a loop together.
     pub fn total_rate(list: &[Timings]) -> f64 {
         let n: usize = list.iter().map(|t| t.round_trips.len()).sum();
@@ -728,6 +723,5 @@ mod tests {
         assert!((r.ratio().unwrap() - 0.4).abs() < 1e-12);
         // Per round: 0.5, 0.5, 0.25.
         assert!((r.median_round_ratio().unwrap() - 0.5).abs() < 1e-12);
-        assert!((BenchReport::best(&r.lockstep).unwrap().rate() - 5000.0).abs() < 1e-6);
     }
 }

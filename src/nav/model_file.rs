@@ -1,8 +1,8 @@
 //! Finding and loading the trained model `~model` names.
 
-use super::params::resolve_relative;
+use super::NavError;
+use crate::model::resolve_relative;
 use crate::rl::Policy;
-use crate::ros::error::RosError;
 use std::path::{Path, PathBuf};
 
 /// The model file of a run directory (`rl::Trainer::save_model` output, as
@@ -16,9 +16,9 @@ pub const RUN_CHECKPOINT: &str = "checkpoints/last.safetensors";
 /// The file `~model` means: the file itself, or for a directory its
 /// [`RUN_MODEL`], else its [`RUN_CHECKPOINT`]. Errors name the path that was
 /// looked at.
-pub fn resolve_model(given: &str, package_root: &Path) -> Result<PathBuf, RosError> {
+pub fn resolve_model(given: &str, package_root: &Path) -> Result<PathBuf, NavError> {
     if given.trim().is_empty() {
-        return Err(RosError::Param {
+        return Err(NavError::Param {
             name: "~model".into(),
             reason: "no model given: set it to a model file or a run directory (navigate.launch model:=RUN_DIR)"
                 .into(),
@@ -32,13 +32,13 @@ pub fn resolve_model(given: &str, package_root: &Path) -> Result<PathBuf, RosErr
                 return Ok(candidate);
             }
         }
-        return Err(RosError::File {
+        return Err(NavError::File {
             path,
             reason: format!("run directory holds neither {RUN_MODEL} nor {RUN_CHECKPOINT} (~model = {given:?})"),
         });
     }
     if !path.is_file() {
-        return Err(RosError::File {
+        return Err(NavError::File {
             path,
             reason: format!("model file not found (~model = {given:?})"),
         });
@@ -47,7 +47,7 @@ pub fn resolve_model(given: &str, package_root: &Path) -> Result<PathBuf, RosErr
 }
 
 /// Resolves and loads the policy; errors name the file.
-pub fn load_policy(given: &str, package_root: &Path) -> Result<(Policy, PathBuf), RosError> {
+pub fn load_policy(given: &str, package_root: &Path) -> Result<(Policy, PathBuf), NavError> {
     let path = resolve_model(given, package_root)?;
     let policy = Policy::load(&path)?;
     Ok((policy, path))

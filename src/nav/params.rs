@@ -1,7 +1,8 @@
 //! `navigate_node`'s `~` parameters: one `Default + Deserialize` struct that
 //! loads the same from the parameter server and from `config/navigate.yaml`.
 
-use crate::ros::error::RosError;
+use super::NavError;
+use crate::model::resolve_relative;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -114,8 +115,8 @@ impl Default for NavigateParams {
     }
 }
 
-fn param_err(name: &str, reason: String) -> RosError {
-    RosError::Param {
+fn param_err(name: &str, reason: String) -> NavError {
+    NavError::Param {
         name: format!("~{name}"),
         reason,
     }
@@ -125,7 +126,7 @@ impl NavigateParams {
     /// Deserialises a parameter tree (a JSON object, as the parameter server
     /// returns `~`) and validates it. Also returns the keys it did not know,
     /// so that the node can warn about typos.
-    pub fn from_value(value: serde_json::Value) -> Result<(Self, Vec<String>), RosError> {
+    pub fn from_value(value: serde_json::Value) -> Result<(Self, Vec<String>), NavError> {
         let value = match value {
             serde_json::Value::Null => serde_json::Value::Object(Default::default()),
             v => v,
@@ -144,8 +145,8 @@ impl NavigateParams {
     }
 
     /// Loads from a YAML file in the same layout (`config/navigate.yaml`).
-    pub fn from_yaml_file(path: &Path) -> Result<(Self, Vec<String>), RosError> {
-        let file_err = |reason: String| RosError::File {
+    pub fn from_yaml_file(path: &Path) -> Result<(Self, Vec<String>), NavError> {
+        let file_err = |reason: String| NavError::File {
             path: path.to_path_buf(),
             reason,
         };
@@ -156,7 +157,7 @@ impl NavigateParams {
 
     /// Checks values: finite goal, positive tolerance, steps and timeouts,
     /// non-empty topic names.
-    pub fn validate(&self) -> Result<(), RosError> {
+    pub fn validate(&self) -> Result<(), NavError> {
         if let Some([x, y]) = self.goal {
             if !(x.is_finite() && y.is_finite()) {
                 return Err(param_err("goal", format!("must be finite, got [{x}, {y}]")));
@@ -192,23 +193,19 @@ impl NavigateParams {
         Ok(())
     }
 
-    /// The package root: `~package_root`, else the folder this crate was
-    /// built from.
-    pub fn package_root(&self) -> PathBuf {
-        if self.package_root.is_empty() {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        } else {
-            PathBuf::from(&self.package_root)
-        }
+    /// The package root: `~package_root`, else found at run time
+    /// ([`crate::model::package_root`]).
+    pub fn package_root(&self) -> Result<PathBuf, NavError> {
+        Ok(crate::model::package_root_or(&self.package_root)?)
     }
 
     /// The task list file: `~tasks_file` (relative to the package root
     /// unless it exists as given), else `config/tasks.yaml`.
-    pub fn tasks_path(&self) -> PathBuf {
+    pub fn tasks_path(&self, package_root: &Path) -> PathBuf {
         if self.tasks_file.is_empty() {
-            self.package_root().join("config/tasks.yaml")
+            package_root.join("config/tasks.yaml")
         } else {
-            resolve_relative(&self.tasks_file, &self.package_root())
+            resolve_relative(&self.tasks_file, package_root)
         }
     }
 
@@ -220,11 +217,9 @@ impl NavigateParams {
     }
 }
 
-/// A user-given path: as given if absolute or if it exists from the current
-/// folder, else relative to `package_root`.
 /// Refuses a `~result_file` that exists before the node wrote anything,
 /// unless `~overwrite_result` is set.
-pub fn check_result_file(params: &NavigateParams, package_root: &Path) -> Result<(), RosError> {
+pub fn check_result_file(params: &NavigateParams, package_root: &Path) -> Result<(), NavError> {
     if params.result_file.is_empty() || params.overwrite_result {
         return Ok(());
     }
@@ -239,15 +234,6 @@ pub fn check_result_file(params: &NavigateParams, package_root: &Path) -> Result
         ));
     }
     Ok(())
-}
-
-pub fn resolve_relative(given: &str, package_root: &Path) -> PathBuf {
-    let p = Path::new(given);
-    if p.is_absolute() || p.exists() {
-        p.to_path_buf()
-    } else {
-        package_root.join(p)
-    }
 }
 
 #[cfg(test)]

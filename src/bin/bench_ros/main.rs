@@ -6,10 +6,13 @@
 //! `--echo N` is the internal echo mode of the ping-pong.
 
 use anyhow::{bail, Context, Result};
-use pro_dueling::ros::bench::{self, BenchOptions, BenchReport, Timings};
+mod harness;
+
+use harness::{BenchOptions, BenchReport, Timings};
 use std::path::PathBuf;
 
 fn main() {
+    pro_dueling::cli_log::init("bench_ros");
     if let Err(e) = run() {
         eprintln!("bench_ros: error: {e:#}");
         std::process::exit(1);
@@ -44,7 +47,7 @@ fn run() -> Result<()> {
         match a.as_str() {
             "--echo" => {
                 let samples: usize = value(&mut args, "--echo")?;
-                return Ok(bench::echo_main(samples)?);
+                return Ok(harness::echo_main(samples)?);
             }
             "--steps" => opts.steps = value(&mut args, "--steps")?,
             "--warmup" => opts.warmup = value(&mut args, "--warmup")?,
@@ -62,7 +65,7 @@ fn run() -> Result<()> {
             other => bail!("unknown argument {other:?} (try --help)"),
         }
     }
-    let report = bench::run(&opts, &exe, &sim_node)?;
+    let report = harness::run(&opts, &exe, &sim_node)?;
     print_report(&opts, &report);
     Ok(())
 }

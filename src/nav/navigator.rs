@@ -372,10 +372,10 @@ mod tests {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let search = crate::model::ModelSearchPath::from_env(root);
         let robot = crate::model::load_robot_with(&root.join("urdf/pro_dueling_burger.urdf"), &search).unwrap();
-        let world = crate::model::load_world(&crate::ros::params::resolve_world(world, root), &search).unwrap();
+        let world = crate::model::load_world(&crate::model::resolve_world(world, root), &search).unwrap();
         let cfg = SimConfig { spawn: start, ..SimConfig::default() };
         let mut sim = Simulator::new(&robot, &world, cfg).unwrap();
-        let (policy, _) = super::super::load_policy("models/trained/pro_dueling_random_tasks", root).unwrap();
+        let (policy, _) = crate::nav::load_policy("models/trained/pro_dueling_random_tasks", root).unwrap();
         let tolerance = policy.config().reward.goal_distance;
         let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps: 1000 });
         nav.set_goal(goal);
