@@ -2,8 +2,24 @@
 //! (`log::warn!` in the simulator, `log::debug!` for skipped SDF elements)
 //! reaches rosout, like the nodes' own `ros_*!` lines. The level is
 //! `RUST_LOG`'s (default `info`), as for the command-line tools.
+//!
+//! rosrust's own records (target `rosrust...`) go to stderr instead: rosrust
+//! logs some of them while it holds its rosout publisher's lock (a failed
+//! send to rosout), and forwarding those to rosout would wait on that lock
+//! for ever. A record logged while this thread is already forwarding one
+//! goes to stderr for the same reason.
 
 use log::{Level, Log, Metadata, Record};
+use std::cell::Cell;
+
+thread_local! {
+    static FORWARDING: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Whether a record from `target` may be forwarded to rosout.
+fn to_rosout(target: &str) -> bool {
+    !(target == "rosrust" || target.starts_with("rosrust::"))
+}
 
 struct Rosout;
 
@@ -23,9 +39,15 @@ impl Log for Rosout {
             Level::Info => L::INFO,
             Level::Debug | Level::Trace => L::DEBUG,
         };
-        // The record's own file and line, as the `ros_*!` macros give theirs.
         let message = format!("{}: {}", record.target(), record.args());
+        if !to_rosout(record.target()) || FORWARDING.with(Cell::get) {
+            eprintln!("[{}] {message}", record.level());
+            return;
+        }
+        FORWARDING.with(|f| f.set(true));
+        // The record's own file and line, as the `ros_*!` macros give theirs.
         rosrust::log(level, message, record.file().unwrap_or("?"), record.line().unwrap_or(0));
+        FORWARDING.with(|f| f.set(false));
     }
 
     fn flush(&self) {}
@@ -36,5 +58,18 @@ impl Log for Rosout {
 pub fn install() {
     if log::set_logger(&Rosout).is_ok() {
         log::set_max_level(crate::cli_log::level_from_env());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rosrusts_own_records_stay_off_rosout() {
+        assert!(!to_rosout("rosrust"));
+        assert!(!to_rosout("rosrust::api::ros"));
+        assert!(to_rosout("rosrust_msg_user"));
+        assert!(to_rosout("pro_dueling::sim::simulator"));
     }
 }
