@@ -8,7 +8,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(
   # ROS 1 core, tools and the message definitions we generate Rust types from
   ros-core python3-rostest rosbash python3-rosnode python3-rostopic python3-rosservice
-  python3-roslaunch python3-rosparam python3-rosmsg
+  python3-roslaunch python3-rosparam python3-rosmsg python3-genpy
   ros-geometry-msgs ros-sensor-msgs ros-nav-msgs ros-std-msgs ros-std-srvs
   ros-tf2-msgs ros-visualization-msgs ros-rosgraph-msgs
   python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-std-msgs
@@ -36,3 +36,6 @@ if [[ "${PRO_DUELING_SKIP_BUILD:-0}" != 1 ]]; then
   cd "$here"
   cargo build --release --bins
 fi
+# gazebo_msgs for Python (Debian has none): target/python, which
+# scripts/env.sh puts on PYTHONPATH.
+/usr/bin/python3 "$here/scripts/gen_gazebo_msgs.py" "$here/target/python"

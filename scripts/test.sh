@@ -28,6 +28,14 @@ ros_failed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' "$l
 ros_passed=${ros_passed:-0}; ros_failed=${ros_failed:-0}
 if [[ $ros_rc -ne 0 && $ros_failed -eq 0 ]] || [[ $ros_passed -eq 0 && $ros_failed -eq 0 ]]; then ros_failed=1; fi
 
+# gazebo_msgs for Python through scripts/env.sh (one test).
+echo "== python (scripts/env.sh) =="
+if bash scripts/env.sh /usr/bin/python3 tests/python_env.py 2>&1 | tee "$logs/python_env.log"; then
+  py_passed=1; py_failed=0
+else
+  py_passed=0; py_failed=1
+fi
+
 # The start-up test (20 starts of simulator + trainer; one test).
 echo "== start-up =="
 if bash tests/startup.sh 2>&1 | tee "$logs/startup.log" && grep -q "^startup: [0-9]* passed, 0 failed$" "$logs/startup.log"; then
@@ -36,8 +44,8 @@ else
   start_passed=0; start_failed=1
 fi
 
-total_passed=$((cargo_passed + ros_passed + start_passed))
-total_failed=$((cargo_failed + ros_failed + start_failed))
-echo "cargo: ${cargo_passed} passed, ${cargo_failed} failed; rostest: ${ros_passed} passed, ${ros_failed} failed; start-up: ${start_passed} passed, ${start_failed} failed"
+total_passed=$((cargo_passed + ros_passed + py_passed + start_passed))
+total_failed=$((cargo_failed + ros_failed + py_failed + start_failed))
+echo "cargo: ${cargo_passed} passed, ${cargo_failed} failed; rostest: ${ros_passed} passed, ${ros_failed} failed; python: ${py_passed} passed, ${py_failed} failed; start-up: ${start_passed} passed, ${start_failed} failed"
 echo "tests: ${total_passed} passed, ${total_failed} failed"
 [[ $total_failed -eq 0 && $total_passed -gt 0 ]]

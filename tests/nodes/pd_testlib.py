@@ -2,7 +2,8 @@
 
 Debian ships no gazebo_msgs Python module (there is no Gazebo in Debian), so
 `gazebo_msgs()` generates one with genpy from the package's own definitions
-in msg_defs/gazebo_msgs into a temporary folder, as catkin would.
+in msg_defs/gazebo_msgs into a temporary folder, as catkin would (the same
+generator scripts/setup.sh runs for users).
 """
 
 import os
@@ -26,32 +27,17 @@ GAZEBO_MD5 = {
     "DeleteModel": "9ce56b4e9e54616de25d796dc972a262",
 }
 
-_GENPY = "/usr/lib/genpy"
-
-
 def package_root():
     return rospkg.RosPack().get_path("pro_dueling")
 
 
 def gazebo_msgs():
-    """Generates and imports gazebo_msgs; returns (msg module, srv module)."""
-    defs = os.path.join(package_root(), "msg_defs", "gazebo_msgs")
+    """Generates gazebo_msgs into a temporary folder (scripts/gen_gazebo_msgs.py,
+    the generator setup.sh and catkin use) and imports it; returns (msg
+    module, srv module)."""
     out = tempfile.mkdtemp(prefix="pd_gazebo_msgs_")
-    includes = [
-        "-Igazebo_msgs:" + os.path.join(defs, "msg"),
-        "-Igeometry_msgs:/usr/share/geometry_msgs/msg",
-        "-Istd_msgs:/usr/share/std_msgs/msg",
-    ]
-    for kind, script in (("msg", "genmsg_py.py"), ("srv", "gensrv_py.py")):
-        files = sorted(
-            os.path.join(defs, kind, f) for f in os.listdir(os.path.join(defs, kind))
-        )
-        dest = os.path.join(out, "gazebo_msgs", kind)
-        gen = os.path.join(_GENPY, script)
-        for f in files:
-            subprocess.run([sys.executable, gen, "-p", "gazebo_msgs", "-o", dest] + includes + [f], check=True)
-        subprocess.run([sys.executable, gen, "--initpy", "-p", "gazebo_msgs", "-o", dest], check=True)
-    open(os.path.join(out, "gazebo_msgs", "__init__.py"), "w").close()
+    gen = os.path.join(package_root(), "scripts", "gen_gazebo_msgs.py")
+    subprocess.run([sys.executable, gen, out], check=True, stdout=subprocess.DEVNULL)
     sys.path.insert(0, out)
     import gazebo_msgs.msg
     import gazebo_msgs.srv
