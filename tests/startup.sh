@@ -29,6 +29,12 @@ export ROS_HOME="$work/home" ROS_LOG_DIR="$work/log"
 mkdir -p "$ROS_HOME"
 
 rows() { [[ -f "$1" ]] && echo $(($(wc -l < "$1") - 1)) || echo 0; }
+# A failed start: count it and show its warnings.
+late() {
+  failed=$((failed + 1))
+  echo "startup: start $1: $2; log $3:"
+  grep -E "WARN|ERROR|error|waited|answered|subscribes" "$3" | head -10
+}
 
 passed=0; failed=0; times=()
 for i in $(seq 1 "$starts"); do
@@ -50,17 +56,13 @@ for i in $(seq 1 "$starts"); do
   for _ in $(seq 1 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
   kill -INT "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
   if [[ -z "$first" ]]; then
-    failed=$((failed + 1))
-    echo "startup: start $i: no first episode within $((limit + 5)) s; log $log:"
-    grep -E "WARN|ERROR|error|waited|answered|subscribes" "$log" | head -10
+    late "$i" "no first episode within $((limit + 5)) s" "$log"
     continue
   fi
   ms=$(((first - t0) / 1000000))
   times+=("$ms")
   if ((ms > limit * 1000)); then
-    failed=$((failed + 1))
-    echo "startup: start $i: first episode after $ms ms (limit $limit s); log $log:"
-    grep -E "WARN|ERROR|error|waited|answered|subscribes" "$log" | head -10
+    late "$i" "first episode after $ms ms (limit $limit s)" "$log"
   else
     passed=$((passed + 1))
     echo "startup: start $i: first episode after $ms ms"
