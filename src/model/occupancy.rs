@@ -132,6 +132,7 @@ impl OccupancyMap {
             visuals: walls.clone(),
             collisions: walls,
             color: Some([0.5, 0.5, 0.5, 1.0]),
+            motion: None,
         };
         World { name: name.to_string(), models: vec![ground_plane(), map], source: self.source.clone() }
     }

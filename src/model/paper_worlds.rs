@@ -146,7 +146,7 @@ fn a_detour_half_a_metre_wide_exists() {
     let u = find_task(&t, "u_shape").unwrap();
     let mut w = world_of(u);
     w.models.push(
-        ObstacleSpec { name: "cut".into(), pose: [0.8, 0.0, 0.0], shape: ObstacleShape::Box { size: [0.1, 6.0, 0.5] } }
+        ObstacleSpec { name: "cut".into(), pose: [0.8, 0.0, 0.0], shape: ObstacleShape::Box { size: [0.1, 6.0, 0.5] }, motion: None }
             .to_world_model(),
     );
     assert!(!connected(&w, Point2::new(u.start[0], u.start[1]), Point2::new(u.goal[0], u.goal[1]), 0.25, 0.05));

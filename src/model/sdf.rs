@@ -4,7 +4,10 @@
 //! `<link>` (`<pose>`), `<collision>` and `<visual>` (`<pose>`,
 //! `<geometry>` box/cylinder/sphere/plane/mesh (STL, `<scale>`), visual
 //! `<material><ambient|diffuse>`), `<include>` (`<uri>`, `<name>`,
-//! `<pose>`, `<static>`). Poses compose model -> link -> collision.
+//! `<pose>`, `<static>`), `<actor>` (`<pose>`, `<link>`s, `<script>` with
+//! `<loop>`, `<delay_start>`, `<auto_start>`, `<trajectory>`/`<waypoint>`;
+//! see [`super::motion`]; `<skin>` and `<animation>` are read past).
+//! Poses compose model -> link -> collision.
 //!
 //! Not read, on purpose: joints (a non-static model's links are welded
 //! together at their initial poses), plugins, lights, physics, `<state>`
@@ -14,6 +17,8 @@
 
 use super::error::{read_text, ModelError};
 use super::geometry::{PlacedShape, Shape};
+use super::limits::num;
+use super::motion::{Keyframe, MotionSpec, Script};
 use super::occupancy;
 use super::search_path::{resolve_uri, ModelSearchPath, UriTarget};
 use super::urdf::load_mesh_uri;
@@ -56,6 +61,7 @@ pub fn parse_sdf_world(xml: &str, source: &Path, search: &ModelSearchPath) -> Re
     for child in world.children().filter(|c| c.is_element()) {
         let model = match child.tag_name().name() {
             "model" => Some(read_model(&f, child, base_dir, search, 0)?),
+            "actor" => Some(read_actor(&f, child, base_dir, search)?),
             "include" => read_include(&f, child, search, 0)?,
             other => {
                 log::debug!("{}:{}: <world>: <{other}> skipped", source.display(), f.line(child));
@@ -109,14 +115,21 @@ pub fn parse_sdf_model(xml: &str, name_override: Option<&str>, search: &ModelSea
     let f = XmlFile::new(&doc, source);
     let root = doc.root_element();
     let model = match root.tag_name().name() {
-        "model" => root,
+        "model" | "actor" => root,
         "sdf" => {
             check_version(&f, root)?;
-            f.require_child(root, "model")?
+            match f.child(root, "model") {
+                Some(m) => m,
+                None => f.child(root, "actor").ok_or_else(|| f.invalid(root, "expected <sdf><model> or <sdf><actor>"))?,
+            }
         }
         _ => return Err(f.invalid(root, "expected <sdf><model>...</model></sdf>")),
     };
-    let mut m = read_model(&f, model, Path::new("."), search, 0)?;
+    let mut m = if model.tag_name().name() == "actor" {
+        read_actor(&f, model, Path::new("."), search)?
+    } else {
+        read_model(&f, model, Path::new("."), search, 0)?
+    };
     if let Some(name) = name_override.filter(|n| !n.is_empty()) {
         m.name = name.to_string();
     }
@@ -133,6 +146,7 @@ pub fn ground_plane() -> WorldModel {
         collisions: vec![plane.clone()],
         visuals: vec![PlacedShape { name: "visual".into(), ..plane }],
         color: Some([0.8, 0.8, 0.8, 1.0]),
+        motion: None,
     }
 }
 
@@ -151,6 +165,7 @@ fn read_model(
         collisions: Vec::new(),
         visuals: Vec::new(),
         color: None,
+        motion: None,
     };
     for child in node.children().filter(|c| c.is_element()) {
         match child.tag_name().name() {
@@ -169,6 +184,113 @@ fn read_model(
         }
     }
     Ok(m)
+}
+
+/// Radius (m) of the collision an `<actor>` without a link collision gets:
+/// an upright cylinder about a standing adult's shoulder width.
+pub const ACTOR_DEFAULT_RADIUS: f64 = 0.25;
+/// Height (m) of that cylinder, centred on the actor's frame (Gazebo's walking
+/// skin has its origin at the hips, about 1 m up; centred there or on the
+/// floor, the cylinder crosses the laser's plane either way).
+pub const ACTOR_DEFAULT_HEIGHT: f64 = 1.8;
+
+/// An `<actor>`: a model that follows its `<script>` (see
+/// [`super::motion`]). Its links' collisions are its obstacle; with none it
+/// gets the default person-sized cylinder. Skins and animations (skeletal
+/// meshes) are read past with one debug line: only the trajectory moves it.
+/// Unlike Gazebo classic's actors, it is seen by the laser and the contact
+/// test without any extra plugin.
+fn read_actor(f: &XmlFile, node: Node, base_dir: &Path, search: &ModelSearchPath) -> Result<WorldModel, ModelError> {
+    let name = f.require_attr(node, "name")?.to_string();
+    let mut m = WorldModel {
+        name,
+        pose: f.pose_child(node)?,
+        is_static: false,
+        collisions: Vec::new(),
+        visuals: Vec::new(),
+        color: None,
+        motion: None,
+    };
+    let mut skipped = Vec::new();
+    for child in node.children().filter(|c| c.is_element()) {
+        match child.tag_name().name() {
+            "link" => read_link(f, child, base_dir, search, &mut m)?,
+            "script" => m.motion = read_script(f, child)?.map(MotionSpec::Script),
+            "pose" | "static" => {}
+            other => skipped.push(other.to_string()),
+        }
+    }
+    if !skipped.is_empty() {
+        log::debug!(
+            "{}:{}: <actor {}>: {} read and ignored (no skeletal animation here; only the script moves it)",
+            f.file.display(),
+            f.line(node),
+            m.name,
+            skipped.iter().map(|t| format!("<{t}>")).collect::<Vec<_>>().join(", ")
+        );
+    }
+    if m.collisions.is_empty() {
+        let shape = Shape::Cylinder { radius: ACTOR_DEFAULT_RADIUS, length: ACTOR_DEFAULT_HEIGHT };
+        m.collisions.push(PlacedShape { name: "person".into(), pose: Isometry3::identity(), shape });
+    }
+    if m.visuals.is_empty() {
+        m.visuals = m.collisions.iter().map(|c| PlacedShape { name: "visual".into(), ..c.clone() }).collect();
+        m.color = Some([0.85, 0.55, 0.25, 1.0]);
+    }
+    Ok(m)
+}
+
+/// An actor's `<script>`: `<loop>` (default true), `<delay_start>` (0),
+/// `<auto_start>` (true) and its `<trajectory>`s, played in the order of
+/// their `id`s. `None` when it has no trajectory (the actor stands).
+fn read_script(f: &XmlFile, node: Node) -> Result<Option<Script>, ModelError> {
+    let looped = f.child_bool(node, "loop", true)?;
+    let delay_start = f.child_f64(node, "delay_start", 0.0)?;
+    if !(delay_start.is_finite() && delay_start >= 0.0) {
+        let at = f.child(node, "delay_start").unwrap_or(node);
+        return Err(f.invalid(at, format!("<delay_start> must be a finite number of seconds >= 0 (got {})", num(delay_start))));
+    }
+    let auto_start = f.child_bool(node, "auto_start", true)?;
+    let mut trajectories = Vec::new();
+    for t in f.children(node, "trajectory") {
+        let id: i64 = match t.attribute("id") {
+            None => 0,
+            Some(v) => v.trim().parse().map_err(|_| f.invalid(t, format!("id {:?} is not an integer", crate::input_file::clip(v, 24))))?,
+        };
+        trajectories.push((id, t));
+    }
+    // Stable: equal ids keep file order.
+    trajectories.sort_by_key(|(id, _)| *id);
+    let mut script: Option<Script> = None;
+    for (_, t) in trajectories {
+        let mut waypoints = Vec::new();
+        for w in f.children(t, "waypoint") {
+            let time_node = f.require_child(w, "time")?;
+            let time = f.f64_of(time_node)?;
+            let pose = f.pose_of(f.require_child(w, "pose")?)?;
+            if !time.is_finite() {
+                return Err(f.invalid(time_node, "<time> must be finite"));
+            }
+            if let Some(prev) = waypoints.last().map(|k: &Keyframe| k.time) {
+                if time <= prev {
+                    return Err(f.invalid(
+                        time_node,
+                        format!("waypoint times must increase: {} follows {}", num(time), num(prev)),
+                    ));
+                }
+            }
+            waypoints.push(Keyframe { time, pose });
+        }
+        if waypoints.is_empty() {
+            return Err(f.invalid(t, "<trajectory> has no <waypoint>: give at least one <waypoint><time><pose>"));
+        }
+        let joined = match script {
+            None => Script::from_waypoints(waypoints, looped),
+            Some(s) => s.then(waypoints),
+        };
+        script = Some(joined.map_err(|e| f.invalid(t, e.to_string()))?);
+    }
+    Ok(script.map(|s| Script { delay_start, auto_start, ..s }))
 }
 
 /// Welds a nested model into its parent: shapes re-expressed in the
@@ -437,6 +559,66 @@ mod tests {
         assert!(mutated_world(r#"<sdf version="1.6">"#, "<sdf>").is_ok());
     }
     use crate::model::footprint::Footprint2d;
+
+    fn actor_world() -> (PathBuf, String) {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/actor_crossing.world");
+        let xml = std::fs::read_to_string(&path).unwrap();
+        (path, xml)
+    }
+
+    #[test]
+    fn actors_move_along_their_waypoints() {
+        let (path, xml) = actor_world();
+        let w = parse_sdf_world(&xml, &path, &no_search()).unwrap();
+        let walker = w.model("walker").unwrap();
+        // No <link>: the default person cylinder, drawn as itself.
+        assert_eq!(walker.collisions.len(), 1);
+        assert_eq!(walker.collisions[0].shape, Shape::Cylinder { radius: ACTOR_DEFAULT_RADIUS, length: ACTOR_DEFAULT_HEIGHT });
+        assert_eq!(walker.visuals.len(), 1);
+        let Some(MotionSpec::Script(s)) = &walker.motion else { panic!("{:?}", walker.motion) };
+        assert!(s.looped && s.auto_start && s.delay_start == 0.0);
+        assert_eq!(s.duration(), 9.0);
+        assert!((s.pose_at(2.0).translation.y - 0.0).abs() < 1e-12);
+        assert!((s.pose_at(11.0).translation.y - 0.0).abs() < 1e-12, "looped");
+        // With a link: its collision; delayed, not looped.
+        let cart = w.model("cart").unwrap();
+        assert!(matches!(cart.collisions[0].shape, Shape::Box { .. }));
+        let Some(MotionSpec::Script(s)) = &cart.motion else { panic!() };
+        assert!(!s.looped && s.delay_start == 2.0);
+        assert_eq!(s.pose_at(1.0).translation.x, -2.0);
+        assert!((s.pose_at(6.0).translation.x - 0.0).abs() < 1e-12);
+        assert_eq!(s.pose_at(100.0).translation.x, 2.0);
+        // spawn_sdf_model takes an actor too.
+        let spawned = parse_sdf_model(
+            "<sdf version='1.6'><actor name='p'><script><trajectory><waypoint><time>0</time><pose>0 0 0 0 0 0</pose></waypoint>\
+             <waypoint><time>1</time><pose>1 0 0 0 0 0</pose></waypoint></trajectory></script></actor></sdf>",
+            None,
+            &no_search(),
+        )
+        .unwrap();
+        assert!(spawned.motion.is_some());
+    }
+
+    #[test]
+    fn broken_actor_scripts_name_the_file_and_element() {
+        let (path, xml) = actor_world();
+        let parse = |from: &str, to: &str| {
+            assert!(xml.contains(from), "{from}");
+            parse_sdf_world(&xml.replacen(from, to, 1), &path, &no_search()).unwrap_err().to_string()
+        };
+        let e = parse("<time>4</time>", "<time>0</time>");
+        assert!(e.contains("actor_crossing.world:") && e.contains("actor[walker]/script/trajectory/waypoint/time"), "{e}");
+        assert!(e.contains("waypoint times must increase: 0 follows 0"), "{e}");
+        let e = parse(
+            "<waypoint><time>0</time><pose>-2 2 0 0 0 0</pose></waypoint>\n          <waypoint><time>8</time><pose>2 2 0 0 0 0</pose></waypoint>",
+            "",
+        );
+        assert!(e.contains("actor[cart]/script/trajectory") && e.contains("has no <waypoint>"), "{e}");
+        let e = parse("<time>4</time>", "<time>nan</time>");
+        assert!(e.contains("waypoint/time"), "{e}");
+        let e = parse("<delay_start>2</delay_start>", "<delay_start>-1</delay_start>");
+        assert!(e.contains("delay_start") && e.contains(">= 0"), "{e}");
+    }
 
     fn no_search() -> ModelSearchPath {
         ModelSearchPath::default()

@@ -3,6 +3,7 @@
 
 use super::error::{read_text, ModelError};
 use super::geometry::{PlacedShape, Pose2, Shape};
+use super::motion::MotionSpec;
 use super::world::WorldModel;
 use super::xml::xyz_rpy;
 use nalgebra::{Isometry3, Point2, Vector3};
@@ -60,6 +61,11 @@ pub struct ObstacleSpec {
     /// Box or cylinder, with its sizes.
     #[serde(flatten)]
     pub shape: ObstacleShape,
+    /// How it moves (`kind: patrol` or `kind: random_walk`, see
+    /// [`MotionSpec`]); absent: it stands. Random parts are drawn from the
+    /// simulator's seed at every episode reset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionSpec>,
 }
 
 /// The shape of an [`ObstacleSpec`], tagged by `shape:` in YAML.
@@ -91,6 +97,11 @@ impl TaskSpec {
         (Point2::new(self.goal[0], self.goal[1]) - Point2::new(self.start[0], self.start[1])).norm()
     }
 
+    /// True when some obstacle of the task moves.
+    pub fn is_dynamic(&self) -> bool {
+        self.obstacles.iter().any(|o| o.motion.is_some())
+    }
+
     /// The world file under `package_root/worlds`.
     pub fn world_path(&self, package_root: &Path) -> PathBuf {
         package_root.join("worlds").join(&self.world)
@@ -116,6 +127,7 @@ impl ObstacleSpec {
             visuals: vec![PlacedShape { name: "visual".into(), ..placed.clone() }],
             collisions: vec![placed],
             color: Some([0.5, 0.5, 0.5, 1.0]),
+            motion: self.motion.clone(),
         }
     }
 
@@ -177,6 +189,9 @@ pub fn load_tasks(path: &Path) -> Result<Vec<TaskSpec>, ModelError> {
             if !ok || !o.pose.iter().all(|v| v.is_finite()) {
                 return Err(err(format!("task {:?}: obstacle {:?} needs a finite pose and positive sizes", t.name, o.name)));
             }
+            if let Some(m) = &o.motion {
+                m.validate().map_err(|e| err(format!("task {:?}: obstacle {:?}: motion: {e}", t.name, o.name)))?;
+            }
         }
     }
     Ok(file.tasks)
@@ -198,6 +213,7 @@ mod tests {
             name: "bin".into(),
             pose: [1.0, -2.0, 0.3],
             shape: ObstacleShape::Cylinder { radius: 0.2, height: 0.6 },
+            motion: None,
         };
         let parsed = crate::model::parse_sdf_model(&o.to_sdf(), None, &ModelSearchPath::default()).unwrap();
         let direct = o.to_world_model();

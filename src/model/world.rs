@@ -6,6 +6,7 @@
 
 use super::footprint::Footprint2d;
 use super::geometry::PlacedShape;
+use super::motion::MotionSpec;
 use nalgebra::{Isometry3, Point2};
 use std::path::PathBuf;
 
@@ -36,6 +37,9 @@ pub struct WorldModel {
     pub visuals: Vec<PlacedShape>,
     /// RGBA of the first visual material, if the file gives one.
     pub color: Option<[f32; 4]>,
+    /// How it moves, if it does (an SDF `<actor>`'s script, a task's
+    /// motion); `None` stays where it is put.
+    pub motion: Option<MotionSpec>,
 }
 
 impl WorldModel {

@@ -200,6 +200,7 @@ mod tests {
                     radius: 0.2,
                     height: 0.4,
                 },
+                motion: None,
             }],
             description: String::new(),
         };

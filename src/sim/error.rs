@@ -1,6 +1,7 @@
 //! Errors of the simulation layer.
 
 use crate::bullet::BulletError;
+use crate::model::MotionError;
 
 /// What went wrong, naming the robot, model or option involved.
 #[derive(Debug, thiserror::Error)]
@@ -40,4 +41,14 @@ pub enum SimError {
     /// A pose with a non-finite component.
     #[error("pose of '{name}' is not finite")]
     NonFinitePose { name: String },
+    /// A twist with a non-finite component.
+    #[error("twist of '{name}' is not finite")]
+    NonFiniteTwist { name: String },
+    /// A model's motion cannot be played.
+    #[error("model '{model}': motion: {source}")]
+    Motion {
+        model: String,
+        #[source]
+        source: MotionError,
+    },
 }

@@ -190,6 +190,7 @@ pub fn single_shape_model(name: &str, pose: Isometry3<f64>, shape: Shape) -> Wor
         visuals: collisions.clone(),
         collisions,
         color: Some([0.5, 0.5, 0.5, 1.0]),
+        motion: None,
     }
 }
 

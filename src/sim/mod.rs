@@ -6,6 +6,7 @@ mod diff_drive;
 mod error;
 pub mod fixtures;
 mod laser;
+mod motion;
 mod simulator;
 
 pub use config::{OdomNoise, SimConfig};

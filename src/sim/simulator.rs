@@ -17,10 +17,11 @@ use super::convert::{
 };
 use super::diff_drive::{integrate_arc, ramp, wrap_angle, DriveParams, LEFT, RIGHT};
 use super::laser::{LaserModel, Scan};
+use super::motion::{start_script, Moving};
 use super::SimError;
 use crate::bullet::{self, BulletWorld, ObjectHandle};
-use crate::model::{OdometrySource, Pose2, Robot, Shape, World, WorldModel};
-use nalgebra::{Isometry3, Point3};
+use crate::model::{ConstantTwist, OdometrySource, Pose2, Robot, Shape, World, WorldModel};
+use nalgebra::{Isometry3, Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -80,6 +81,8 @@ struct ModelEntry {
     /// Pose to return to on reset (as loaded or spawned).
     initial_pose: Isometry3<f64>,
     parts: Vec<ShapePart>,
+    /// What moves it now, if anything (see `super::motion`).
+    moving: Option<Moving>,
 }
 
 /// The laser noise of the scan taken at simulated time `time_ns` after the
@@ -117,6 +120,11 @@ pub struct Simulator {
     /// `reset` calls since construction or `reseed` (part of the laser
     /// noise key).
     resets: u64,
+    /// `reset`/`reset_world` calls since `reseed`: the episode number of the
+    /// task motions' random draws.
+    motion_epoch: u64,
+    /// Models with a motion in force (the step skips motion work when 0).
+    n_moving: usize,
     pose: Pose2,
     command: (f64, f64),
     /// Current rim speeds (m/s), left and right.
@@ -324,6 +332,8 @@ impl Simulator {
             odom_rng,
             time_ns: 0,
             resets: 0,
+            motion_epoch: 0,
+            n_moving: 0,
             pose: spawn,
             command: (0.0, 0.0),
             rim: [0.0; 2],
@@ -396,11 +406,31 @@ impl Simulator {
         .max(1.0);
         let h = dt / n;
         self.contacts.clear();
-        for _ in 0..n as u64 {
+        let t0 = self.time_ns;
+        for k in 1..=n as u64 {
+            if self.n_moving > 0 {
+                self.move_models(t0.saturating_add((k as f64 * h * 1e9).round() as u64));
+            }
             self.substep(h);
         }
-        self.time_ns = self.time_ns.saturating_add((dt * 1e9).round() as u64);
+        self.time_ns = t0.saturating_add((dt * 1e9).round() as u64);
         self.refresh_odometry();
+    }
+
+    /// Moves every moving model to its pose at `now_ns`; a model that moved
+    /// into the robot is a contact, and the robot may only back out of it.
+    fn move_models(&mut self, now_ns: u64) {
+        for i in 0..self.models.len() {
+            if let Some(m) = &self.models[i].moving {
+                let pose = m.pose_at(now_ns);
+                self.place_model(i, pose);
+            }
+        }
+        let depth = self.contacts_at(self.pose);
+        if depth > self.penetration {
+            self.penetration = depth;
+            self.rim = [0.0; 2];
+        }
     }
 
     /// Number of physics substeps that `step(dt)` takes.
@@ -617,11 +647,15 @@ impl Simulator {
     }
 
     /// Gazebo's `reset_world`: like [`Self::reset`] but time keeps running.
+    /// Every model's motion starts again from its initial pose, a task
+    /// motion with new random draws (the next episode of its stream).
     pub fn reset_world(&mut self) {
+        self.motion_epoch = self.motion_epoch.wrapping_add(1);
         for i in 0..self.models.len() {
             let initial = self.models[i].initial_pose;
             self.place_model(i, initial);
         }
+        self.restart_motions();
         self.command = (0.0, 0.0);
         self.wheel_angle = [0.0; 2];
         self.encoder_pose = self.spawn();
@@ -634,8 +668,29 @@ impl Simulator {
     pub fn reseed(&mut self, seed: u64) {
         self.cfg.seed = seed;
         self.resets = 0;
+        self.motion_epoch = 0;
+        self.restart_motions();
         self.odom_rng = ChaCha8Rng::seed_from_u64(seed);
         self.odom_rng.set_stream(1);
+    }
+
+    /// (Re)starts every model's own motion at the current time, from its
+    /// initial pose, drawing from episode `motion_epoch`'s streams; commanded
+    /// twists end.
+    fn restart_motions(&mut self) {
+        let (seed, epoch, now) = (self.cfg.seed, self.motion_epoch, self.time_ns);
+        self.n_moving = 0;
+        for i in 0..self.models.len() {
+            let pose = {
+                let e = &mut self.models[i];
+                e.moving = e.desc.motion.as_ref().map(|spec| start_script(spec, &e.initial_pose, seed, &e.desc.name, epoch, now));
+                e.moving.as_ref().map(|m| m.pose_at(now))
+            };
+            if let Some(pose) = pose {
+                self.n_moving += 1;
+                self.place_model(i, pose);
+            }
+        }
     }
 
     fn spawn(&self) -> Pose2 {
@@ -679,6 +734,9 @@ impl Simulator {
                 name: m.name.clone(),
             });
         }
+        if let Some(spec) = &m.motion {
+            spec.validate().map_err(|source| SimError::Motion { model: m.name.clone(), source })?;
+        }
         let mut parts: Vec<ShapePart> = Vec::with_capacity(m.collisions.len());
         for c in &m.collisions {
             match self
@@ -703,11 +761,22 @@ impl Simulator {
                 }
             }
         }
+        let moving = m.motion.as_ref().map(|spec| {
+            start_script(spec, &m.pose, self.cfg.seed, &m.name, self.motion_epoch, self.time_ns)
+        });
         self.models.push(ModelEntry {
             desc: m.clone(),
             initial_pose: m.pose,
             parts,
+            moving: None,
         });
+        if let Some(mv) = moving {
+            let i = self.models.len() - 1;
+            let pose = mv.pose_at(self.time_ns);
+            self.models[i].moving = Some(mv);
+            self.n_moving += 1;
+            self.place_model(i, pose);
+        }
         Ok(())
     }
 
@@ -715,6 +784,9 @@ impl Simulator {
     pub fn remove_model(&mut self, name: &str) -> Result<(), SimError> {
         let i = self.index_of(name)?;
         let entry = self.models.remove(i);
+        if entry.moving.is_some() {
+            self.n_moving -= 1;
+        }
         for p in &entry.parts {
             self.bullet.remove(p.handle)?;
         }
@@ -722,18 +794,63 @@ impl Simulator {
     }
 
     /// Moves a model (Gazebo's `set_model_state`); naming the robot moves the
-    /// robot (its planar part, as [`Self::set_robot_pose`]).
+    /// robot (its planar part, as [`Self::set_robot_pose`]). A moving model
+    /// stops there (its script starts again at the next reset).
     pub fn set_model_pose(&mut self, name: &str, pose: Isometry3<f64>) -> Result<(), SimError> {
+        self.set_model_state(name, pose, Vector3::zeros(), Vector3::zeros())
+    }
+
+    /// Gazebo's `set_model_state` with a twist: the model is placed at
+    /// `pose`, then moves at world-frame `linear` (m/s) and `angular` (rad/s)
+    /// velocities in simulated time, as a frictionless free body would, until
+    /// the next state or reset; a zero twist leaves it standing. The robot
+    /// is driven by its wheels: its twist is ignored (with a debug line).
+    /// Nothing changes on an error (non-finite pose or twist, unknown name).
+    pub fn set_model_state(
+        &mut self,
+        name: &str,
+        pose: Isometry3<f64>,
+        linear: Vector3<f64>,
+        angular: Vector3<f64>,
+    ) -> Result<(), SimError> {
         if !iso_is_finite(&pose) {
             return Err(SimError::NonFinitePose { name: name.into() });
         }
+        if !(linear.iter().chain(angular.iter()).all(|v| v.is_finite())) {
+            return Err(SimError::NonFiniteTwist { name: name.into() });
+        }
         if name == self.robot.name {
+            if linear != Vector3::zeros() || angular != Vector3::zeros() {
+                log::debug!("set_model_state: the twist of robot '{name}' is ignored (its wheels drive it)");
+            }
             self.set_robot_pose(iso_to_pose2(&pose));
             return Ok(());
         }
         let i = self.index_of(name)?;
+        let twist = ConstantTwist { origin: pose, linear, angular };
+        let was_moving = self.models[i].moving.is_some();
+        let now_moving = !twist.is_zero();
+        self.models[i].moving = now_moving.then_some(Moving::Twist { twist, since_ns: self.time_ns });
+        match (was_moving, now_moving) {
+            (false, true) => self.n_moving += 1,
+            (true, false) => self.n_moving -= 1,
+            _ => {}
+        }
         self.place_model(i, pose);
         Ok(())
+    }
+
+    /// A model's world-frame linear (m/s) and angular (rad/s) velocity now:
+    /// zero for one standing still, `None` for an unknown name (the robot's
+    /// twist is [`Self::robot_twist`]).
+    pub fn model_twist(&self, name: &str) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let e = self.models.iter().find(|e| e.desc.name == name)?;
+        Some(e.moving.as_ref().map_or((Vector3::zeros(), Vector3::zeros()), |m| m.velocity_at(self.time_ns)))
+    }
+
+    /// True when some model moves (a script or a commanded twist).
+    pub fn has_moving_models(&self) -> bool {
+        self.n_moving > 0
     }
 
     fn place_model(&mut self, i: usize, pose: Isometry3<f64>) {
