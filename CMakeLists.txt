@@ -24,6 +24,10 @@ project(pro_dueling)
 # the package does not need. Hence no COMPONENTS here.
 #catkin_lint: ignore unconfigured_build_depend
 find_package(catkin REQUIRED)
+# The Python package pro_dueling (python/pro_dueling: the gymnasium
+# environment and the learner's state and reward), from setup.py; it must
+# come before catkin_package().
+catkin_python_setup()
 catkin_package()
 
 # nodes/ and scripts/ are for source checkouts (nodes/ execs

@@ -27,6 +27,11 @@
   <exec_depend>rosbash</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- The Python module pro_dueling (python/): the gymnasium environment
+       (gymnasium itself is optional: scripts/setup.sh installs it). -->
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>liburdfdom-tools</test_depend>
 

@@ -11,11 +11,17 @@ esac
 export GAZEBO_MODEL_PATH="${GAZEBO_MODEL_PATH:-}${GAZEBO_MODEL_PATH:+:}${_pd_root}/models"
 export ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}"
 export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"
-# gazebo_msgs for rospy scripts (scripts/setup.sh generates it from msg_defs/).
-case ":${PYTHONPATH:-}:" in
-  *":${_pd_root}/target/python:"*) ;;
-  *) export PYTHONPATH="${_pd_root}/target/python${PYTHONPATH:+:${PYTHONPATH}}" ;;
-esac
+# Python: gazebo_msgs for rospy scripts (scripts/setup.sh generates it from
+# msg_defs/ into target/python), the package's own module pro_dueling
+# (python/: the gymnasium environment) and gymnasium (scripts/setup.sh
+# installs it into target/python-deps).
+for _pd_py in target/python-deps python target/python; do
+  case ":${PYTHONPATH:-}:" in
+    *":${_pd_root}/${_pd_py}:"*) ;;
+    *) export PYTHONPATH="${_pd_root}/${_pd_py}${PYTHONPATH:+:${PYTHONPATH}}" ;;
+  esac
+done
+unset _pd_py
 # ROS's Python tools live in Debian's interpreter, not the python3 on PATH.
 export ROS_PYTHON=/usr/bin/python3
 if [[ "${BASH_SOURCE[0]}" == "$0" && $# -gt 0 ]]; then

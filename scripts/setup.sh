@@ -17,6 +17,9 @@ packages=(
   libbullet-dev pkg-config g++ liburdfdom-tools rviz xvfb imagemagick
   # fonts for plot labels
   fonts-dejavu-core libfontconfig1-dev libfreetype-dev
+  # the Python learners' side (python/pro_dueling): numpy, and what gymnasium
+  # needs besides itself (installed below); pip to install it
+  python3-numpy python3-yaml python3-cloudpickle python3-typing-extensions python3-pip
 )
 
 missing=()
@@ -39,3 +42,14 @@ fi
 # gazebo_msgs for Python (Debian has none): target/python, which
 # scripts/env.sh puts on PYTHONPATH.
 /usr/bin/python3 "$here/scripts/gen_gazebo_msgs.py" "$here/target/python"
+# gymnasium for the gymnasium environment (python/pro_dueling/gym.py): Debian
+# 12 has no package of it, so pip puts the pure-Python wheel (and its one
+# dependency Debian lacks) into target/python-deps, which scripts/env.sh puts
+# on PYTHONPATH: nothing outside the checkout changes. Its other dependencies
+# (numpy, cloudpickle, typing-extensions) are Debian's, above.
+pydeps="$here/target/python-deps"
+if ! PYTHONPATH="$pydeps" /usr/bin/python3 -c 'import sys, gymnasium; sys.exit(gymnasium.__version__ != "1.3.0")' 2>/dev/null; then
+  echo "setup: installing gymnasium 1.3.0 into $pydeps"
+  /usr/bin/python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore --no-deps --upgrade \
+    --target "$pydeps" gymnasium==1.3.0 farama-notifications==0.0.6
+fi

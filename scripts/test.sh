@@ -28,13 +28,18 @@ ros_failed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' "$l
 ros_passed=${ros_passed:-0}; ros_failed=${ros_failed:-0}
 if [[ $ros_rc -ne 0 && $ros_failed -eq 0 ]] || [[ $ros_passed -eq 0 && $ros_failed -eq 0 ]]; then ros_failed=1; fi
 
-# gazebo_msgs for Python through scripts/env.sh (one test).
+# Python through scripts/env.sh, one test each: gazebo_msgs, and the
+# Python state and reward (python/pro_dueling/state.py) against the Rust
+# ones (tests/fixtures/state_parity.json, checked by tests/state_parity.rs).
 echo "== python (scripts/env.sh) =="
-if bash scripts/env.sh /usr/bin/python3 tests/python_env.py 2>&1 | tee "$logs/python_env.log"; then
-  py_passed=1; py_failed=0
-else
-  py_passed=0; py_failed=1
-fi
+py_passed=0; py_failed=0
+for t in python_env state_parity; do
+  if bash scripts/env.sh /usr/bin/python3 "tests/$t.py" 2>&1 | tee "$logs/$t.log"; then
+    py_passed=$((py_passed + 1))
+  else
+    py_failed=$((py_failed + 1))
+  fi
+done
 
 # The start-up test (20 starts of simulator + trainer; one test).
 echo "== start-up =="

@@ -13,6 +13,7 @@ pub mod navigate;
 pub mod params;
 pub mod publish;
 pub mod robot_frames;
+pub mod service_server;
 pub mod sim_node;
 pub mod throttle;
 pub mod train_node;

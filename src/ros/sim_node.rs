@@ -37,6 +37,7 @@ use super::markers::{self, DrawnModel, Goal, Trajectory};
 use super::params::{Mode, SimNodeParams};
 use super::publish::Outlet;
 use super::robot_frames::RobotFrames;
+use super::service_server::ServiceServer;
 use super::throttle::Throttle;
 use crate::model::{self, Laser, ModelSearchPath, Robot};
 use crate::sim::{CommandStatus, Simulator};
@@ -248,13 +249,15 @@ fn connect(node: &Shared) -> Result<Connections, RosError> {
     .map_err(|e| RosError::ros("subscribe to", &topic, e))?;
 
     let mut services = Vec::new();
-    let empty = |name: &str, f: fn(&mut SimNode)| -> Result<rosrust::Service, RosError> {
+    let empty = |name: &str, f: fn(&mut SimNode)| -> Result<ServiceServer, RosError> {
         let shared = Arc::clone(node);
-        rosrust::service::<Empty, _>(name, move |_| {
+        ServiceServer::new::<Empty, _>(name, move |_| {
             call(&shared, f);
             Ok(EmptyRes {})
         })
         .map_err(|e| RosError::ros("advertise", name, e))
+    // Our own TCPROS server: rosrust 0.9.12's answers one request per
+    // connection, which breaks persistent clients (issue 11).
     };
     services.push(empty("gazebo/reset_simulation", SimNode::reset_simulation)?);
     services.push(empty("gazebo/reset_world", SimNode::reset_world)?);
@@ -264,7 +267,7 @@ fn connect(node: &Shared) -> Result<Connections, RosError> {
     let name = "gazebo/set_model_state";
     let shared = Arc::clone(node);
     services.push(
-        rosrust::service::<SetModelState, _>(name, move |req| {
+        ServiceServer::new::<SetModelState, _>(name, move |req| {
             Ok(call(&shared, |n| n.set_model_state(&req.model_state)))
         })
         .map_err(|e| RosError::ros("advertise", name, e))?,
@@ -272,7 +275,7 @@ fn connect(node: &Shared) -> Result<Connections, RosError> {
     let name = "gazebo/get_model_state";
     let shared = Arc::clone(node);
     services.push(
-        rosrust::service::<GetModelState, _>(name, move |req| {
+        ServiceServer::new::<GetModelState, _>(name, move |req| {
             Ok(call(&shared, |n| n.get_model_state(&req.model_name, &req.relative_entity_name)))
         })
         .map_err(|e| RosError::ros("advertise", name, e))?,
@@ -280,13 +283,13 @@ fn connect(node: &Shared) -> Result<Connections, RosError> {
     let name = "gazebo/spawn_sdf_model";
     let shared = Arc::clone(node);
     services.push(
-        rosrust::service::<SpawnModel, _>(name, move |req| Ok(call(&shared, |n| n.spawn_sdf_model(&req))))
+        ServiceServer::new::<SpawnModel, _>(name, move |req| Ok(call(&shared, |n| n.spawn_sdf_model(&req))))
             .map_err(|e| RosError::ros("advertise", name, e))?,
     );
     let name = "gazebo/delete_model";
     let shared = Arc::clone(node);
     services.push(
-        rosrust::service::<DeleteModel, _>(name, move |req| Ok(call(&shared, |n| n.delete_model(&req.model_name))))
+        ServiceServer::new::<DeleteModel, _>(name, move |req| Ok(call(&shared, |n| n.delete_model(&req.model_name))))
             .map_err(|e| RosError::ros("advertise", name, e))?,
     );
     Ok(Connections {
@@ -398,7 +401,7 @@ fn run_paced(node: &Shared, client_left: &mut dyn FnMut() -> bool) -> Result<(),
 /// Handles a rosrust registration must keep alive.
 pub struct Connections {
     subscriber: rosrust::Subscriber,
-    _services: Vec<rosrust::Service>,
+    _services: Vec<ServiceServer>,
 }
 
 impl SimNode {

@@ -4,12 +4,17 @@ that the run finishes with every episode in episodes.csv exactly once and
 that the cut episode was given up.
 
 The kill must land inside an episode: one that lands between two (while
-train_node writes its checkpoint) costs no episode at all, and the first
-version of this test, which killed as soon as a row appeared, failed that
-way on a machine with slow fsync. So the test arms once `kill_after_rows`
-rows are written and kills on the third /cmd_vel after the next row: the
-third step of a fresh episode at the latest, which cannot end it (the task starts 2.2 m
-from the goal in the open; a step moves at most 0.05 m)."""
+train_node writes its checkpoint) costs no episode at all. Two earlier
+versions of this test failed that way now and then: the first killed as
+soon as a row appeared; the second on the third /cmd_vel after it, but
+its callback (which read the CSV file each time, with an unbounded queue)
+ran behind the trainer, so those three could be the previous episode's
+last commands. Now the test arms once `kill_after_rows` rows are written,
+waits (in its main loop) for the next row, then watches /odom with a
+queue of one: the robot back at the task's start (the next episode's
+teleport), then 0.1 m away from it (a few steps in) is the moment to kill.
+An episode needs at least 2.0 m / 0.03 m, about 67 steps, to reach the goal
+(the task starts 2.2 m from it in the open) and cannot collide that early."""
 
 import csv
 import os
@@ -22,7 +27,7 @@ import rosgraph
 import rosnode
 import rospy
 import rostest
-from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
 
 from pd_testlib import gazebo_msgs
@@ -75,24 +80,27 @@ class SimCrash(unittest.TestCase):
         old = sim_pid()
         self.assertIsNotNone(old, "no sim_node registered")
         armed_at = len(rows(csv_path))
-        kill = {"commands": 0, "rows": None}
+        start = (float(rospy.get_param("~start_x")), float(rospy.get_param("~start_y")))
+        kill = {"phase": "wait_row", "rows": None}
 
-        def on_cmd(_):
-            # Commands counted once the episode after the armed one has
-            # begun; the first ones may be late copies of the last steps before.
-            if kill["rows"] is not None or len(rows(csv_path)) <= armed_at:
-                return
-            kill["commands"] += 1
-            if kill["commands"] == 3:
-                kill["rows"] = len(rows(csv_path))
+        def on_odom(m):
+            p = m.pose.pose.position
+            d = ((p.x - start[0]) ** 2 + (p.y - start[1]) ** 2) ** 0.5
+            if kill["phase"] == "wait_start" and d < 0.02:
+                kill["phase"] = "wait_move"
+            elif kill["phase"] == "wait_move" and d > 0.1:
+                kill["phase"] = "killed"
                 os.kill(old, signal.SIGKILL)
 
-        cmd = rospy.Subscriber("/cmd_vel", Twist, on_cmd)
+        sub = rospy.Subscriber("/odom", Odometry, on_odom, queue_size=1, tcp_nodelay=True)
         deadline = time.time() + 60
-        while kill["rows"] is None and time.time() < deadline and not rospy.is_shutdown():
-            time.sleep(0.01)
-        cmd.unregister()
-        self.assertIsNotNone(kill["rows"], "no episode began after the armed one")
+        while kill["phase"] != "killed" and time.time() < deadline and not rospy.is_shutdown():
+            if kill["phase"] == "wait_row" and len(rows(csv_path)) > armed_at:
+                kill["rows"] = len(rows(csv_path))
+                kill["phase"] = "wait_start"
+            time.sleep(0.005)
+        sub.unregister()
+        self.assertEqual(kill["phase"], "killed", "no episode began and moved after the armed one")
         killed_at = kill["rows"]
         # The supervisor starts a new simulator, which registers again.
         deadline = time.time() + 60
