@@ -12,6 +12,14 @@
 #   paper_path_length_m: path length of the trained models (real-scene test)
 #   obstacles:           temporary obstacles spawned at run time (the
 #                        real-scene test put boxes and bins into the corridor)
+#                        or, with a motion, moving obstacles that sim_node
+#                        adds itself (~task) and restarts at every reset:
+#       motion: {kind: patrol, waypoints: [[x, y], ...], speed: [min, max],
+#                closed: false (there and back) | true (round), random_phase: bool}
+#       motion: {kind: random_walk, bounds: [[xmin, ymin], [xmax, ymax]],
+#                speed: [min, max], legs: 8}
+#     speeds in m/s; each reset draws a speed (and phase, and the walk's
+#     corners) from the simulator's seed (model::motion).
 #
 # Obstacle layouts are not in the paper's text: see scripts/gen_worlds.py for
 # how they were designed (straight start-goal segment blocked, detours with
@@ -62,3 +70,62 @@ tasks:
       Test only (no training): a 12 m x 2.5 m building corridor with three doors and a niche,
       from a map_server map, with two temporary obstacles on the start-goal line, driven by a
       model trained elsewhere, as in the paper's real-scene test.
+
+  # Dynamic tasks (not in the paper; issue 12): moving obstacles on the
+  # paper's layouts. Movers are 0.15 m cylinders, people 0.25 m.
+  - name: mixed1_dynamic
+    world: mixed1.world
+    start: [-2.0, 2.0, 0.0]
+    goal: [2.1, -2.0]
+    episodes: 500
+    obstacles:
+      - name: mover_0
+        shape: cylinder
+        pose: [-1.12, 0.03, 0.0]
+        radius: 0.15
+        height: 0.5
+        motion: {kind: patrol, waypoints: [[-0.01, 1.17]], speed: [0.15, 0.3], random_phase: true}
+      - name: mover_1
+        shape: cylinder
+        pose: [0.11, -1.17, 0.0]
+        radius: 0.15
+        height: 0.5
+        motion: {kind: patrol, waypoints: [[1.22, -0.03]], speed: [0.15, 0.3], random_phase: true}
+      - name: mover_2
+        shape: cylinder
+        pose: [1.2, 0.2, 0.0]
+        radius: 0.15
+        height: 0.5
+        motion: {kind: random_walk, bounds: [[1.0, 0.0], [1.4, 0.45]], speed: [0.1, 0.25], legs: 8}
+    description: >-
+      mixed1 with three moving cylinders: two sweep back and forth parallel to the wall
+      across both detours (at 35 % and 65 % of the start-goal line), one wanders near the
+      upper wall end; speeds and phases drawn from the seed at every reset.
+
+  - name: corridor_people
+    world: corridor.yaml
+    start: [-4.5, 0.0, 0.0]
+    goal: [3.0, 0.0]
+    episodes: 0
+    obstacles:
+      - name: person_along_0
+        shape: cylinder
+        pose: [3.5, 0.65, 0.0]
+        radius: 0.25
+        height: 1.8
+        motion: {kind: patrol, waypoints: [[-2.5, 0.65]], speed: [0.3, 0.5], random_phase: true}
+      - name: person_along_1
+        shape: cylinder
+        pose: [-2.0, -0.65, 0.0]
+        radius: 0.25
+        height: 1.8
+        motion: {kind: patrol, waypoints: [[2.5, -0.65]], speed: [0.3, 0.5], random_phase: true}
+      - name: person_across
+        shape: cylinder
+        pose: [0.0, -0.8, 0.0]
+        radius: 0.25
+        height: 1.8
+        motion: {kind: patrol, waypoints: [[0.0, 0.8]], speed: [0.2, 0.4], random_phase: true}
+    description: >-
+      Test only: the corridor with three people, two walking along it (one each way) and one
+      crossing it, at speeds drawn from the seed; for navigate.launch task:=corridor_people.

@@ -4,7 +4,9 @@
          roslaunch pro_dueling sim.launch world:=mixed1 rviz:=true
          roslaunch pro_dueling sim.launch mode:=lockstep ns:=env0 seed:=3 -->
   <arg name="world" default="empty"
-       doc="World: a name in the package's worlds/ folder (empty, discrete, u_shape, mixed1, mixed2, corridor) or a path to a .world/.sdf file or a map_server .yaml map."/>
+       doc="World: a name in the package's worlds/ folder (empty, discrete, u_shape, mixed1, mixed2, corridor, actor_crossing) or a path to a .world/.sdf file or a map_server .yaml map; empty (world:='') with task set: the task's world."/>
+  <arg name="task" default=""
+       doc="Task of config/tasks.yaml whose moving obstacles the simulator adds (e.g. mixed1_dynamic, corridor_people); they restart at every reset. Empty: none."/>
   <arg name="robot" default="$(find pro_dueling)/urdf/pro_dueling_burger.urdf"
        doc="URDF file of the robot (with Gazebo's diff-drive and laser tags). Also loaded into robot_description."/>
   <arg name="mode" default="realtime"
@@ -55,6 +57,7 @@
       <param name="mode" value="$(arg mode)"/>
       <param name="real_time_factor" value="$(arg real_time_factor)"/>
       <param name="world" value="$(arg world)"/>
+      <param name="task" value="$(arg task)"/>
       <param name="robot" value="$(arg robot)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="x" value="$(arg x)"/>

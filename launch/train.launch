@@ -6,7 +6,7 @@
        The run directory holds config.yaml, episodes.csv, checkpoints/,
        model.safetensors, eval_path.csv, plots/ and summary.json. -->
   <arg name="task" default="mixed1"
-       doc="Task in config/tasks.yaml: discrete, u_shape, mixed1, mixed2 (world, start, goal, episodes of the paper)."/>
+       doc="Task in config/tasks.yaml: discrete, u_shape, mixed1, mixed2 (world, start, goal, episodes of the paper), or mixed1_dynamic (moving obstacles)."/>
   <arg name="algorithm" default="pro_dueling"
        doc="pro_dueling (dueling + SumTree PER + the paper's reward), dqn (the baseline), or the ablations dueling, per."/>
   <arg name="reward" default=""
@@ -23,7 +23,7 @@
   <arg name="sim" default="true"
        doc="Start a simulator (sim.launch). false: attach to one that already runs in namespace ns (started with sim.launch, mode lockstep for lockstep training)."/>
   <arg name="ns" default="/" doc="Namespace of this simulator + trainer pair (several train side by side)."/>
-  <arg name="world" default="$(arg task)" doc="World of the simulator; defaults to the task's world of the same name."/>
+  <arg name="world" default="" doc="World of the simulator; empty = the task's world (config/tasks.yaml)."/>
   <arg name="x" default="0.0" doc="Simulator spawn x (m); episodes start at the task's start anyway."/>
   <arg name="y" default="0.0" doc="Simulator spawn y (m)."/>
   <arg name="yaw" default="0.0" doc="Simulator spawn heading (rad)."/>
@@ -32,6 +32,8 @@
 
   <include if="$(arg sim)" file="$(find pro_dueling)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
+    <!-- The simulator adds the task's moving obstacles (if any). -->
+    <arg name="task" value="$(arg task)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="ns" value="$(arg ns)"/>

@@ -94,14 +94,28 @@ fn task(name: &str, file: Option<&String>) -> Result<TaskSpec> {
         .ok_or_else(|| anyhow!("no task {name:?} in {}", path.display()))
 }
 
+/// The task's world with its moving obstacles (as sim_node's `~task` adds
+/// them), the robot spawned at the task's start.
 fn simulator(task: &TaskSpec, seed: u64) -> Result<Simulator> {
-    simulator_in(&task.world_path(root()), task.start_pose(), seed)
+    simulator_with(&task.world_path(root()), task.start_pose(), seed, task.moving_obstacles())
+}
+
+/// The environment of a task: its simulator, episodes started with
+/// `reset_world` when obstacles move (as train_node does over ROS).
+fn task_env(task: &TaskSpec, seed: u64) -> Result<SimEnv> {
+    let cfg = SimEnvConfig { reset_world: task.is_dynamic(), ..SimEnvConfig::default() };
+    Ok(SimEnv::new(simulator(task, seed)?, cfg)?)
 }
 
 fn simulator_in(world: &std::path::Path, spawn: Pose2, seed: u64) -> Result<Simulator> {
+    simulator_with(world, spawn, seed, Vec::new())
+}
+
+fn simulator_with(world: &std::path::Path, spawn: Pose2, seed: u64, extra: Vec<model::WorldModel>) -> Result<Simulator> {
     let search = ModelSearchPath::from_env(root());
     let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
-    let world = model::load_world(world, &search)?;
+    let mut world = model::load_world(world, &search)?;
+    world.models.extend(extra);
     let cfg = SimConfig { seed, spawn, ..SimConfig::default() };
     Ok(Simulator::new(&robot, &world, cfg)?)
 }
@@ -302,7 +316,7 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
         }
     };
     let mut env: Box<dyn RobotEnv> = match arenas(seed)? {
-        None => Box::new(SimEnv::new(simulator(&spec, sim_seed)?, SimEnvConfig::default())?),
+        None => Box::new(task_env(&spec, sim_seed)?),
         Some(arenas) => {
             for a in &arenas {
                 println!("random tasks in {}: x {:.2}..{:.2}, y {:.2}..{:.2}", a.name, a.bounds[0], a.bounds[1], a.bounds[2], a.bounds[3]);
@@ -409,7 +423,7 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     // The greedy path on the named task (not a random one): in the training
     // simulator, as train_node does, so both give the same path.
     let eval = if o.contains_key("random-tasks") {
-        trainer.evaluate(&mut SimEnv::new(simulator(&spec, sim_seed)?, SimEnvConfig::default())?)?
+        trainer.evaluate(&mut task_env(&spec, sim_seed)?)?
     } else {
         trainer.evaluate_best(&mut *env)?
     };
@@ -473,7 +487,9 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
     let (policy, path) = load_policy(model, root())?;
     let tolerance = policy.config().reward.goal_distance;
     let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps });
-    let mut env = SimEnv::new(simulator_in(&world, start, seed)?, SimEnvConfig::default())?;
+    // Moving obstacles are part of the world from the start (sim_node's
+    // `~task`); standing ones are spawned after `--spawn-after` steps.
+    let mut env = SimEnv::new(simulator_with(&world, start, seed, spec.moving_obstacles())?, SimEnvConfig::default())?;
     let mut obs = without_contacts(env.reset(start, goal)?);
     nav.set_goal(goal);
     let mut spawned = false;
@@ -481,7 +497,7 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
         match nav.on_observation(&obs)? {
             Some(NavStep::Drive { linear, angular, .. }) => {
                 if !spawned && nav.steps() > spawn_after {
-                    for ob in &spec.obstacles {
+                    for ob in spec.obstacles.iter().filter(|o| o.motion.is_none()) {
                         env.simulator_mut().add_model(&ob.to_world_model())?;
                     }
                     spawned = true;

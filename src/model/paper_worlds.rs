@@ -22,10 +22,11 @@ fn robot_radius() -> f64 {
         .footprint_radius()
 }
 
-/// The task's world with its temporary obstacles added.
+/// The task's world with its temporary (standing) obstacles added; moving
+/// ones are checked by `moving_obstacles_keep_clear_of_start_goal_and_walls`.
 fn world_of(task: &TaskSpec) -> World {
     let mut w = load_world(&task.world_path(&root()), &ModelSearchPath::from_env(&root())).unwrap();
-    w.models.extend(task.obstacles.iter().map(ObstacleSpec::to_world_model));
+    w.models.extend(task.obstacles.iter().filter(|o| o.motion.is_none()).map(ObstacleSpec::to_world_model));
     w
 }
 
@@ -34,8 +35,9 @@ const PAPER_WORLDS: [&str; 5] = ["discrete", "u_shape", "mixed1", "mixed2", "cor
 #[test]
 fn every_paper_world_has_a_task_with_the_papers_figures() {
     let t = tasks();
-    let names: Vec<&str> = t.iter().map(|t| t.name.as_str()).collect();
+    let names: Vec<&str> = t.iter().take(5).map(|t| t.name.as_str()).collect();
     assert_eq!(names, PAPER_WORLDS);
+    assert!(t[5..].iter().all(TaskSpec::is_dynamic), "tasks after the paper's are the dynamic ones");
     let steps = |n: &str| find_task(&t, n).and_then(|t| t.paper_steps).map(|p| (p.pro_dueling, p.dqn));
     assert_eq!(steps("discrete"), Some((235, 283)));
     assert_eq!(steps("u_shape"), Some((268, 298)));
@@ -43,7 +45,7 @@ fn every_paper_world_has_a_task_with_the_papers_figures() {
     assert_eq!(steps("mixed2"), Some((302, 337)));
     let corridor = find_task(&t, "corridor").unwrap();
     assert_eq!(corridor.paper_path_length_m, Some(AlgorithmPair { pro_dueling: 7.835, dqn: 8.563 }));
-    let episodes: Vec<u32> = t.iter().map(|t| t.episodes).collect();
+    let episodes: Vec<u32> = t.iter().take(5).map(|t| t.episodes).collect();
     assert_eq!(episodes, [200, 400, 500, 500, 0]);
     let starts: Vec<[f64; 2]> = t.iter().take(4).map(|t| [t.start[0], t.start[1]]).collect();
     assert_eq!(starts, [[-2.5, -2.5], [-2.0, 0.0], [-2.0, 2.0], [-2.0, -2.0]]);
@@ -93,8 +95,9 @@ fn start_and_goal_are_free_and_the_straight_segment_is_blocked() {
         // Free for the robot disc, and the design margin of 0.4 m.
         assert!(cs > r && cs >= 0.4 - 1e-9, "{}: start clearance {cs}", task.name);
         assert!(cg > r && cg >= 0.4 - 1e-9, "{}: goal clearance {cg}", task.name);
+        // A dynamic task's line may be open between its movers' passes.
         let along = w.clearance_along(start, goal);
-        assert!(along < r, "{}: straight segment is not blocked (clearance {along})", task.name);
+        assert!(along < r || task.is_dynamic(), "{}: straight segment is not blocked (clearance {along})", task.name);
     }
 }
 
@@ -205,4 +208,40 @@ fn goal_box_model_resolves_from_the_package_models_folder() {
     assert_eq!(goal.color, Some([0.5, 0.5, 0.5, 1.0]));
     assert!((goal.pose.translation.vector.x - 2.0).abs() < 1e-12);
     assert!(goal.footprint_2d().is_empty());
+}
+
+/// Every moving obstacle of a dynamic task, over two full periods of its
+/// motion and for several seeds, stays clear of the start and the goal (by
+/// the robot's radius plus 0.2 m) and of the world's standing obstacles.
+#[test]
+fn moving_obstacles_keep_clear_of_start_goal_and_walls() {
+    use rand::SeedableRng;
+    let r_robot = robot_radius();
+    let dynamic: Vec<TaskSpec> = tasks().into_iter().filter(TaskSpec::is_dynamic).collect();
+    assert_eq!(dynamic.iter().map(|t| t.name.as_str()).collect::<Vec<_>>(), ["mixed1_dynamic", "corridor_people"]);
+    for task in &dynamic {
+        let world = world_of(task);
+        for o in task.obstacles.iter().filter(|o| o.motion.is_some()) {
+            let ObstacleShape::Cylinder { radius, .. } = o.shape else { panic!("{}: movers are cylinders", o.name) };
+            let m = o.to_world_model();
+            let spec = m.motion.as_ref().unwrap();
+            spec.validate().unwrap();
+            for seed in 0..5u64 {
+                let script = spec.realize(&m.pose, &mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));
+                let period = script.duration();
+                assert!(period > 1.0, "{}/{}: period {period}", task.name, o.name);
+                for k in 0..=400 {
+                    let t = 2.0 * period * f64::from(k) / 400.0;
+                    let p = script.pose_at(t).translation;
+                    let p = Point2::new(p.x, p.y);
+                    let to = |q: [f64; 2]| (p - Point2::new(q[0], q[1])).norm();
+                    let start = [task.start[0], task.start[1]];
+                    assert!(to(start) > radius + r_robot + 0.2, "{}/{} at t {t:.1}: too near the start", task.name, o.name);
+                    assert!(to(task.goal) > radius + r_robot + 0.2, "{}/{} at t {t:.1}: too near the goal", task.name, o.name);
+                    let clear = world.clearance_at(p);
+                    assert!(clear > radius, "{}/{} at t {t:.1} ({:.2}, {:.2}): runs into a standing obstacle ({clear:.2})", task.name, o.name, p.x, p.y);
+                }
+            }
+        }
+    }
 }

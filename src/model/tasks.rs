@@ -97,6 +97,14 @@ impl TaskSpec {
         (Point2::new(self.goal[0], self.goal[1]) - Point2::new(self.start[0], self.start[1])).norm()
     }
 
+    /// The task's moving obstacles as world models (with their motions), for
+    /// the simulator to add to the task's world: they belong to the world's
+    /// dynamics and restart at every reset. Standing temporary obstacles are
+    /// left to whoever spawns them (navigate_node's `~spawn_obstacles`).
+    pub fn moving_obstacles(&self) -> Vec<WorldModel> {
+        self.obstacles.iter().filter(|o| o.motion.is_some()).map(ObstacleSpec::to_world_model).collect()
+    }
+
     /// True when some obstacle of the task moves.
     pub fn is_dynamic(&self) -> bool {
         self.obstacles.iter().any(|o| o.motion.is_some())

@@ -99,7 +99,9 @@ impl WorldMap2d {
     ) -> Self {
         let mut obstacles: Vec<Obstacle2d> =
             world.footprint_2d().iter().map(Obstacle2d::from).collect();
-        for o in &task.obstacles {
+        // Moving obstacles are nowhere in particular: the map (and the lower
+        // bound planned on it) holds the standing ones only.
+        for o in task.obstacles.iter().filter(|o| o.motion.is_none()) {
             obstacles.extend(
                 o.to_world_model()
                     .footprint_2d()

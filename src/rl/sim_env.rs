@@ -14,16 +14,22 @@ pub struct SimEnvConfig {
     /// Simulated seconds per step (default: `0.2`, one period of the
     /// robot's 5 Hz laser, as `sim_node`'s lockstep mode).
     pub control_period: f64,
+    /// Start every episode with the simulator's `reset_world` (models and
+    /// their motions back to their start, new random draws) before the
+    /// teleport, as the ROS client does for a task with moving obstacles
+    /// (default: `false`).
+    pub reset_world: bool,
 }
 
 impl Default for SimEnvConfig {
     fn default() -> Self {
-        Self { control_period: 0.2 }
+        Self { control_period: 0.2, reset_world: false }
     }
 }
 
 /// The simulator as an environment: `reset` teleports the robot (time keeps
-/// running, as after `/gazebo/set_model_state`), `step` holds the command for
+/// running, as after `/gazebo/set_model_state`; with `reset_world`, after
+/// `/gazebo/reset_world`), `step` holds the command for
 /// one control period and scans at its end.
 pub struct SimEnv {
     sim: Simulator,
@@ -77,6 +83,9 @@ impl RobotEnv for SimEnv {
             return Err(backend(SimError::NonFinitePose { name: "start".into() }));
         }
         self.command = None;
+        if self.cfg.reset_world {
+            self.sim.reset_world();
+        }
         self.sim.set_command(0.0, 0.0);
         self.sim.set_robot_pose(start);
         Ok(self.observe())
@@ -125,7 +134,7 @@ mod tests {
         assert!(!o1.collided);
         assert_eq!(o1.ranges.len(), 61);
         assert!(env.finish_step().is_err(), "finish_step without a command must fail");
-        assert!(SimEnv::new(env.sim, SimEnvConfig { control_period: f64::NAN }).is_err());
+        assert!(SimEnv::new(env.sim, SimEnvConfig { control_period: f64::NAN, ..SimEnvConfig::default() }).is_err());
     }
 
     /// The whole learner on the simulator: in an open world, Pro-Dueling DQN

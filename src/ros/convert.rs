@@ -127,6 +127,15 @@ pub fn transform_from_isometry(iso: &Isometry3<f64>) -> Transform {
     }
 }
 
+/// World-frame linear (m/s) and angular (rad/s) velocity vectors as a
+/// message twist.
+pub fn twist_from(linear: &nalgebra::Vector3<f64>, angular: &nalgebra::Vector3<f64>) -> Twist {
+    Twist {
+        linear: MsgVector3 { x: linear.x, y: linear.y, z: linear.z },
+        angular: MsgVector3 { x: angular.x, y: angular.y, z: angular.z },
+    }
+}
+
 /// A planar velocity as a message twist: `linear` along +x (m/s), `angular`
 /// about +z (rad/s).
 pub fn twist_from_planar(linear_x: f64, linear_y: f64, angular: f64) -> Twist {

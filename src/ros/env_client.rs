@@ -42,6 +42,10 @@ pub enum ResetMethod {
     /// `/gazebo/reset_simulation` (time back to 0, robot at its spawn pose),
     /// then `set_model_state` to the episode's start.
     ResetSimulation,
+    /// `/gazebo/reset_world` (models, and their motions, back to their start
+    /// with new random draws; time keeps running), then `set_model_state`:
+    /// what train_node uses for a task with moving obstacles.
+    ResetWorld,
 }
 
 /// Options of [`RosEnv`] (`~env/...` parameters of `train_node`).
@@ -391,6 +395,17 @@ impl RobotEnv for RosEnv {
         self.wait_for_command_subscriber()?;
         if !self.cfg.lockstep {
             self.send(0.0, 0.0)?;
+        }
+        if self.cfg.reset == ResetMethod::ResetWorld {
+            // Before the goal is placed: reset_world would send a goal moved
+            // since its spawn back there.
+            let name = self.service("reset_world");
+            let client = rosrust::client::<Empty>(&name).map_err(|e| backend(format!("service {name}: {e}")))?;
+            client
+                .req(&EmptyReq {})
+                .map_err(|e| backend(format!("{name} failed: {e}")))?
+                .map_err(|e| backend(format!("{name} refused: {e}")))?;
+            self.goal_placed = None;
         }
         self.place_goal(goal)?;
         if self.cfg.reset == ResetMethod::ResetSimulation {

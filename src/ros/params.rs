@@ -48,8 +48,15 @@ pub struct SimNodeParams {
     pub robot: String,
     /// World: a name in the package's `worlds/` folder (`empty` means
     /// `worlds/empty.world`, or `worlds/empty.yaml` for an occupancy map) or a
-    /// file path (default: `empty`).
+    /// file path (default: `empty`); empty with `~task` set: the task's world.
     pub world: String,
+    /// A task of `~tasks_file` whose moving obstacles (those with a
+    /// `motion:`) the simulator adds to the world; they restart at every
+    /// reset (default: empty = none). Its standing obstacles are not added:
+    /// clients spawn those (navigate_node's `~spawn_obstacles`).
+    pub task: String,
+    /// The task list (default: empty = `config/tasks.yaml` in the package).
+    pub tasks_file: String,
     /// Model name of the robot in `/gazebo/*` services and
     /// `/gazebo/model_states` (default: empty = the URDF's `<robot name>`).
     pub robot_name: String,
@@ -107,6 +114,8 @@ impl Default for SimNodeParams {
             control_period: None,
             robot: String::new(),
             world: "empty".to_string(),
+            task: String::new(),
+            tasks_file: String::new(),
             robot_name: String::new(),
             x: 0.0,
             y: 0.0,
@@ -253,8 +262,42 @@ impl SimNodeParams {
     }
 
     /// The world file `~world` names; see [`crate::model::resolve_world`].
-    pub fn world_path(&self, package_root: &Path) -> PathBuf {
-        crate::model::resolve_world(&self.world, package_root)
+    /// An empty `~world` is the task's (`task`, from [`Self::task`]).
+    pub fn world_path(&self, package_root: &Path, task: Option<&crate::model::TaskSpec>) -> Result<PathBuf, RosError> {
+        match (self.world.is_empty(), task) {
+            (false, _) => Ok(crate::model::resolve_world(&self.world, package_root)),
+            (true, Some(t)) => Ok(t.world_path(package_root)),
+            (true, None) => Err(RosError::Param {
+                name: "~world".into(),
+                reason: "is empty and no ~task is set: name a world (e.g. empty, mixed1) or a task".into(),
+            }),
+        }
+    }
+
+    /// The task `~task` names, read from `~tasks_file` (or the package's
+    /// `config/tasks.yaml`); `None` when `~task` is empty.
+    pub fn task(&self, package_root: &Path) -> Result<Option<crate::model::TaskSpec>, RosError> {
+        if self.task.is_empty() {
+            return Ok(None);
+        }
+        let file = if self.tasks_file.is_empty() {
+            package_root.join("config/tasks.yaml")
+        } else {
+            crate::model::resolve_relative(&self.tasks_file, package_root)
+        };
+        let tasks = crate::model::load_tasks(&file)?;
+        match crate::model::find_task(&tasks, &self.task) {
+            Some(t) => Ok(Some(t.clone())),
+            None => Err(RosError::Param {
+                name: "~task".into(),
+                reason: format!(
+                    "no task {:?} in {} (it has: {})",
+                    crate::input_file::clip(&self.task, 64),
+                    file.display(),
+                    tasks.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")
+                ),
+            }),
+        }
     }
 }
 

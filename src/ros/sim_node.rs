@@ -26,7 +26,7 @@
 use super::convert::{
     diff_drive_covariance, isometry_from_pose, isometry_from_pose2, laser_range,
     pose2_from_isometry, pose_from_isometry, pose_from_pose2, time_from_nanos,
-    transform_from_isometry, twist_from_planar, world_twist,
+    transform_from_isometry, twist_from, twist_from_planar, world_twist,
 };
 use super::error::RosError;
 use super::gazebo_msgs::{
@@ -137,14 +137,22 @@ pub fn run() -> Result<(), RosError> {
     let package_root = params.package_root()?;
     let search = ModelSearchPath::from_env(&package_root);
     let robot = load_robot(&params, &search)?;
-    let world_path = params.world_path(&package_root);
+    let task = params.task(&package_root)?;
+    let world_path = params.world_path(&package_root, task.as_ref())?;
     if !world_path.is_file() {
         return Err(RosError::File {
             path: world_path,
             reason: format!("world file not found (~world = {:?})", params.world),
         });
     }
-    let world = model::load_world(&world_path, &search)?;
+    let mut world = model::load_world(&world_path, &search)?;
+    if let Some(t) = &task {
+        let moving = t.moving_obstacles();
+        if !moving.is_empty() {
+            rosrust::ros_info!("sim_node: task {}: {} moving obstacle(s) added", t.name, moving.len());
+        }
+        world.models.extend(moving);
+    }
     let sim = Simulator::new(&robot, &world, params.sim_config())?;
     let node: Shared = Arc::new(Mutex::new(SimNode::new(sim, params, search)?));
     let ros = connect(&node)?;
@@ -248,6 +256,8 @@ fn connect(node: &Shared) -> Result<Connections, RosError> {
     })
     .map_err(|e| RosError::ros("subscribe to", &topic, e))?;
 
+    // Our own TCPROS server: rosrust 0.9.12's answers one request per
+    // connection, which breaks persistent clients (issue 11).
     let mut services = Vec::new();
     let empty = |name: &str, f: fn(&mut SimNode)| -> Result<ServiceServer, RosError> {
         let shared = Arc::clone(node);
@@ -256,8 +266,6 @@ fn connect(node: &Shared) -> Result<Connections, RosError> {
             Ok(EmptyRes {})
         })
         .map_err(|e| RosError::ros("advertise", name, e))
-    // Our own TCPROS server: rosrust 0.9.12's answers one request per
-    // connection, which breaks persistent clients (issue 11).
     };
     services.push(empty("gazebo/reset_simulation", SimNode::reset_simulation)?);
     services.push(empty("gazebo/reset_world", SimNode::reset_world)?);
@@ -610,7 +618,7 @@ impl SimNode {
         for (name, pose) in self.sim.models() {
             msg.name.push(name.to_string());
             msg.pose.push(pose_from_isometry(&pose));
-            msg.twist.push(Twist::default());
+            msg.twist.push(self.sim.model_twist(name).map_or_else(Twist::default, |(v, w)| twist_from(&v, &w)));
         }
         let p = self.sim.robot_pose();
         let (v, w) = self.sim.robot_twist();
@@ -640,7 +648,8 @@ impl SimNode {
             None => true,
             Some(t) => {
                 self.markers_dirty
-                    || (self.trajectory_grew && t.elapsed().as_secs_f64() >= 1.0 / self.params.marker_rate)
+                    || ((self.trajectory_grew || self.sim.has_moving_models())
+                        && t.elapsed().as_secs_f64() >= 1.0 / self.params.marker_rate)
             }
         };
         if !due {
@@ -742,25 +751,34 @@ impl SimNode {
         if let Some(problem) = pose.translation.vector.iter().find_map(|&v| model::limits::coord_problem(v)) {
             return fail(format!("SetModelState: the pose in the world: coordinate {problem}"));
         }
+        let t = &s.twist;
+        let twist = [t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z];
+        if let Some(bad) = twist.iter().find(|v| !v.is_finite()) {
+            return fail(format!("SetModelState: model_state.twist has a non-finite component ({bad}); nothing moved"));
+        }
+        let moving = twist.iter().any(|v| *v != 0.0);
+        // The twist is given in the reference frame, as Gazebo reads it.
+        let linear = reference.rotation * nalgebra::Vector3::new(t.linear.x, t.linear.y, t.linear.z);
+        let angular = reference.rotation * nalgebra::Vector3::new(t.angular.x, t.angular.y, t.angular.z);
         if s.model_name == self.robot_name {
             self.sim.set_robot_pose(pose2_from_isometry(&pose));
             self.after_jump();
-        } else if let Err(e) = self.sim.set_model_pose(&s.model_name, pose) {
-            return fail(format!("SetModelState: {e}"));
-        } else {
-            self.markers_dirty = true;
+            return SetModelStateRes {
+                success: true,
+                status_message: if moving {
+                    "SetModelState: set model state done (twist of the robot ignored: its wheels drive it)".into()
+                } else {
+                    "SetModelState: set model state done".into()
+                },
+            };
         }
-        let t = &s.twist;
-        let moving = [t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z]
-            .iter()
-            .any(|v| *v != 0.0);
+        if let Err(e) = self.sim.set_model_state(&s.model_name, pose, linear, angular) {
+            return fail(format!("SetModelState: {e}"));
+        }
+        self.markers_dirty = true;
         SetModelStateRes {
             success: true,
-            status_message: if moving {
-                "SetModelState: set model state done (twist ignored: models here move only by their drive)".into()
-            } else {
-                "SetModelState: set model state done".into()
-            },
+            status_message: "SetModelState: set model state done".into(),
         }
     }
 
@@ -779,7 +797,8 @@ impl SimNode {
             let (v, w) = self.sim.robot_twist();
             (isometry_from_pose2(p), world_twist(p.yaw, v, w))
         } else if let Some(m) = self.sim.model(name) {
-            (m.pose, Twist::default())
+            let twist = self.sim.model_twist(name).map_or_else(Twist::default, |(v, w)| twist_from(&v, &w));
+            (m.pose, twist)
         } else {
             res.status_message = format!("GetModelState: model [{name}] does not exist");
             return res;

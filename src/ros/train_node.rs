@@ -8,7 +8,7 @@
 //! checkpoint (atomic rename). A kill between the two leaves one row more than
 //! the checkpoint holds; `resume:=true` cuts it, and the episode runs again.
 
-use super::env_client::{RosEnv, RosEnvConfig};
+use super::env_client::{ResetMethod, RosEnv, RosEnvConfig};
 use crate::model::{self, ModelSearchPath, TaskSpec};
 use crate::report::{self, RunDir, WorldMap2d};
 use crate::rl::{self, Algorithm, EnvError, RewardKind, RlConfig, RlError, Task, Trainer};
@@ -224,7 +224,14 @@ pub fn run() -> anyhow::Result<()> {
     let field = crate::rl::shaping_field(trainer.config(), &world, spec.goal, robot.footprint_radius());
     trainer.set_shaping_field(field);
 
-    let mut env = RosEnv::new(params.env.clone())?;
+    let mut env_cfg = params.env.clone();
+    if spec.is_dynamic() && env_cfg.reset == ResetMethod::SetModelState {
+        // Moving obstacles restart with each episode (as pd_train_sim's
+        // SimEnv does), which a teleport alone would not do.
+        env_cfg.reset = ResetMethod::ResetWorld;
+        rosrust::ros_info!("train_node: task {} has moving obstacles: episodes start with gazebo/reset_world", spec.name);
+    }
+    let mut env = RosEnv::new(env_cfg)?;
     env.wait_for_simulator()?;
     rosrust::ros_info!(
         "train_node: {} on task {} ({} episodes, seed {}) -> {}",
