@@ -10,11 +10,17 @@
 //! per CPU second of this thread (Linux `/proc/thread-self/schedstat`) is
 //! printed beside it; on an idle machine the two agree.
 //!
+//! Each world is measured as it is (a dynamic task with its own movers),
+//! then again with `--moving N` (default 10) extra moving obstacles: 0.1 m
+//! cylinders on seeded random walks over the world's extent (they may pass
+//! through walls: they are kinematic), so the cost of moving obstacles shows
+//! in the same run.
+//!
 //! Usage: `cargo run --release --bin bench_sim -- [--steps N] [--rate HZ]
-//! [--world NAME] [--root PACKAGE_DIR]`
+//! [--world NAME] [--moving N] [--root PACKAGE_DIR]`
 
 use anyhow::{bail, Context, Result};
-use pro_dueling::model::{load_robot, load_tasks, load_world, ModelSearchPath};
+use pro_dueling::model::{load_robot, load_tasks, load_world, MotionSpec, ModelSearchPath, PlacedShape, Shape, World, WorldModel};
 use pro_dueling::sim::{SimConfig, Simulator};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -39,6 +45,7 @@ struct Args {
     steps: u32,
     rate: f64,
     world: Option<String>,
+    moving: usize,
     root: PathBuf,
 }
 
@@ -47,6 +54,7 @@ fn parse_args() -> Result<Args> {
         steps: 20_000,
         rate: SimConfig::default().physics_rate_hz,
         world: None,
+        moving: 10,
         root: PathBuf::from(env!("CARGO_MANIFEST_DIR")),
     };
     let mut it = std::env::args().skip(1);
@@ -56,9 +64,10 @@ fn parse_args() -> Result<Args> {
             "--steps" => args.steps = value()?.parse().context("--steps")?,
             "--rate" => args.rate = value()?.parse().context("--rate")?,
             "--world" => args.world = Some(value()?),
+            "--moving" => args.moving = value()?.parse().context("--moving")?,
             "--root" => args.root = PathBuf::from(value()?),
             "-h" | "--help" => {
-                println!("bench_sim [--steps N (20000)] [--rate HZ (100)] [--world NAME] [--root PACKAGE_DIR]");
+                println!("bench_sim [--steps N (20000)] [--rate HZ (100)] [--world NAME] [--moving N (10)] [--root PACKAGE_DIR]");
                 std::process::exit(0);
             }
             other => bail!("unknown argument '{other}' (try --help)"),
@@ -79,7 +88,7 @@ fn run() -> Result<()> {
         args.steps, args.rate
     );
     println!(
-        "{:<10} {:>6} {:>9} {:>10} {:>12} {:>8} {:>11} {:>9} {:>9} {:>8}",
+        "{:<18} {:>6} {:>9} {:>10} {:>12} {:>8} {:>11} {:>9} {:>9} {:>8}",
         "world",
         "shapes",
         "substeps",
@@ -95,22 +104,51 @@ fn run() -> Result<()> {
         if args.world.as_deref().is_some_and(|w| w != task.name) {
             continue;
         }
-        let world = load_world(&task.world_path(&args.root), &search)?;
+        let mut world = load_world(&task.world_path(&args.root), &search)?;
+        world.models.extend(task.obstacles.iter().map(|o| o.to_world_model()));
+        measure(&args, &robot, task, &task.name, &world)?;
+        if args.moving > 0 {
+            add_movers(&mut world, args.moving);
+            measure(&args, &robot, task, &format!("{}+{}", task.name, args.moving), &world)?;
+        }
+    }
+    Ok(())
+}
+
+/// `n` moving cylinders (radius 0.1 m) on random walks over the world's
+/// extent, at 0.2-0.6 m/s, seeded.
+fn add_movers(world: &mut World, n: usize) {
+    let (lo, hi) = world.bounds_2d().map_or(([-3.0, -3.0], [3.0, 3.0]), |(a, b)| ([a.x, a.y], [b.x, b.y]));
+    let mut rng = ChaCha8Rng::seed_from_u64(42);
+    for i in 0..n {
+        let x = rng.gen_range(lo[0]..hi[0]);
+        let y = rng.gen_range(lo[1]..hi[1]);
+        let shape = PlacedShape {
+            name: "collision".into(),
+            pose: nalgebra::Isometry3::translation(0.0, 0.0, 0.25),
+            shape: Shape::Cylinder { radius: 0.1, length: 0.5 },
+        };
+        world.models.push(WorldModel {
+            name: format!("bench_mover_{i}"),
+            pose: nalgebra::Isometry3::translation(x, y, 0.0),
+            is_static: false,
+            visuals: vec![shape.clone()],
+            collisions: vec![shape],
+            color: None,
+            motion: Some(MotionSpec::RandomWalk { bounds: [lo, hi], speed: [0.2, 0.6], legs: 16 }),
+        });
+    }
+}
+
+/// One row of the table: `args.steps` control steps in `world`.
+fn measure(args: &Args, robot: &pro_dueling::model::Robot, task: &pro_dueling::model::TaskSpec, label: &str, world: &World) -> Result<()> {
         let cfg = SimConfig {
             physics_rate_hz: args.rate,
             spawn: task.start_pose(),
             ..SimConfig::default()
         };
-        let mut sim = Simulator::new(&robot, &world, cfg)?;
-        for o in &task.obstacles {
-            sim.add_model(&o.to_world_model())?;
-        }
-        let shapes: usize = world
-            .models
-            .iter()
-            .map(|m| m.collisions.len())
-            .sum::<usize>()
-            + task.obstacles.len();
+        let mut sim = Simulator::new(robot, world, cfg)?;
+        let shapes: usize = world.models.iter().map(|m| m.collisions.len()).sum::<usize>();
         let substeps = sim.substeps_for(CONTROL_PERIOD);
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let (mut t_step, mut t_scan) = (Duration::ZERO, Duration::ZERO);
@@ -147,8 +185,8 @@ fn run() -> Result<()> {
             _ => "n/a".to_owned(),
         };
         println!(
-            "{:<10} {:>6} {:>9} {:>10.0} {:>12} {:>8.0} {:>11.2} {:>9.2} {:>9.2} {:>8}",
-            task.name,
+            "{:<18} {:>6} {:>9} {:>10.0} {:>12} {:>8.0} {:>11.2} {:>9.2} {:>9.2} {:>8}",
+            label,
             shapes,
             substeps,
             steps_per_s,
@@ -160,8 +198,7 @@ fn run() -> Result<()> {
             resets
         );
         // Keeps the scans from being optimised away and shows runs repeat.
-        log::debug!("{}: range checksum {checksum}", task.name);
-    }
+        log::debug!("{label}: range checksum {checksum}");
     Ok(())
 }
 

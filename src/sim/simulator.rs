@@ -417,19 +417,14 @@ impl Simulator {
         self.refresh_odometry();
     }
 
-    /// Moves every moving model to its pose at `now_ns`; a model that moved
-    /// into the robot is a contact, and the robot may only back out of it.
+    /// Moves every moving model to its pose at `now_ns`. The substep's
+    /// contact test that follows sees a model that moved into the robot.
     fn move_models(&mut self, now_ns: u64) {
         for i in 0..self.models.len() {
             if let Some(m) = &self.models[i].moving {
                 let pose = m.pose_at(now_ns);
                 self.place_model(i, pose);
             }
-        }
-        let depth = self.contacts_at(self.pose);
-        if depth > self.penetration {
-            self.penetration = depth;
-            self.rim = [0.0; 2];
         }
     }
 
@@ -452,7 +447,18 @@ impl Simulator {
         self.rim = ramp(self.rim, target, self.drive.max_rim_acceleration, h);
         let (v, w) = self.drive.twist(self.rim);
         let next = integrate_arc(self.pose, v, w, h);
-        let depth = self.contacts_at(next);
+        let mut depth = self.contacts_at(next);
+        if depth > self.penetration && self.n_moving > 0 {
+            // A model may have moved into the robot where it stands: that is
+            // a contact, and from there the robot may back out as it could
+            // from a teleport into an obstacle. (Tested only on a new overlap,
+            // so a free robot pays nothing.)
+            let here = self.contacts_at(self.pose);
+            if here > self.penetration {
+                self.penetration = here;
+                depth = self.contacts_at(next);
+            }
+        }
         if depth > 0.0 && !(self.penetration > 0.0 && depth <= self.penetration) {
             // A new (or deeper) overlap: stay at the last free pose and stop.
             // A robot that already overlaps (placed there) may move as long as
