@@ -40,6 +40,8 @@
 
   <include if="$(arg sim)" file="$(find pro_dueling)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
+    <!-- The simulator adds the task's moving obstacles (corridor_people). -->
+    <arg name="task" value="$(arg task)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="ns" value="$(arg ns)"/>
