@@ -40,6 +40,7 @@ try:
     from geometry_msgs.msg import Pose, Twist
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import LaserScan
+    from std_srvs.srv import Empty
     from visualization_msgs.msg import Marker, MarkerArray
 except ImportError as _e:  # pragma: no cover
     raise ImportError(
@@ -75,7 +76,8 @@ GOAL_SDF = (
 
 def load_tasks(path=None):
     """The tasks of config/tasks.yaml (or `path`) by name: {name: {"start":
-    (x, y, yaw), "goal": (x, y), "world": file}}."""
+    (x, y, yaw), "goal": (x, y), "world": file, "dynamic": bool}}; dynamic
+    tasks have moving obstacles (run the simulator with `task:=NAME`)."""
     import yaml
 
     if path is None:
@@ -91,6 +93,7 @@ def load_tasks(path=None):
             "start": tuple(start[:3]),
             "goal": (float(t["goal"][0]), float(t["goal"][1])),
             "world": t.get("world", ""),
+            "dynamic": any("motion" in o for o in t.get("obstacles") or []),
         }
     return tasks
 
@@ -264,6 +267,7 @@ class ProDuelingEnv(gymnasium.Env):
         self._cmd = rospy.Publisher(self._name("cmd_vel"), Twist, queue_size=100, tcp_nodelay=True)
         self._set_state = rospy.ServiceProxy(self._name("gazebo/set_model_state"), SetModelState)
         self._spawn = rospy.ServiceProxy(self._name("gazebo/spawn_sdf_model"), SpawnModel)
+        self._reset_world = rospy.ServiceProxy(self._name("gazebo/reset_world"), Empty)
         self._start = None
         self._goal = None
         self._steps = 0
@@ -535,6 +539,10 @@ class ProDuelingEnv(gymnasium.Env):
                 raise ValueError("task %r: not in the task list nor 'random'" % (task,))
             start, goal = self.tasks[task]["start"], self.tasks[task]["goal"]
         self._start, self._goal = tuple(start[:3]), tuple(goal)
+        if task in self.tasks and self.tasks[task]["dynamic"]:
+            # As train_node does: the moving obstacles start again (with the
+            # next episode's draws) before the goal is placed.
+            self._reset_world()
         self._place_goal(self._goal)
         scan, odom = self._teleport(self._start)
         self._steps = 0

@@ -13,7 +13,7 @@
 //!                    [--random-tasks discrete,u_shape,mixed1,mixed2,empty]   (task or world names)
 //!                    [--validate-every N [--validate-tasks 30]]
 //! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--world NAME] [--start X,Y,YAW] [--goal X,Y]
-//!                    [--spawn-after N] [--max-steps N] [--seed S]
+//!                    [--spawn-after N] [--max-steps N] [--seed S] [--path-csv FILE] [--figure FILE.png]
 //! ```
 //!
 //! `--random-tasks` trains on a new random start and goal every episode,
@@ -38,7 +38,9 @@
 //! `plots/`) and prints one line per episode. Without `--random-tasks`, the episodes are exactly those of
 //! `train.launch` with the same seed in lockstep mode (the train rostest
 //! checks it), in less time. `drive` prints the result as the JSON `navigate_node` publishes
-//! (without the ROS-only fields).
+//! (without the ROS-only fields); `--path-csv` writes the path, `--figure` draws it over the
+//! task's map with the tracks of its moving obstacles during the run (and where each was at
+//! the end).
 
 use anyhow::{anyhow, bail, Context, Result};
 use pro_dueling::model::{self, ModelSearchPath, Pose2, TaskSpec};
@@ -105,10 +107,6 @@ fn simulator(task: &TaskSpec, seed: u64) -> Result<Simulator> {
 fn task_env(task: &TaskSpec, seed: u64) -> Result<SimEnv> {
     let cfg = SimEnvConfig { reset_world: task.is_dynamic(), ..SimEnvConfig::default() };
     Ok(SimEnv::new(simulator(task, seed)?, cfg)?)
-}
-
-fn simulator_in(world: &std::path::Path, spawn: Pose2, seed: u64) -> Result<Simulator> {
-    simulator_with(world, spawn, seed, Vec::new())
 }
 
 fn simulator_with(world: &std::path::Path, spawn: Pose2, seed: u64, extra: Vec<model::WorldModel>) -> Result<Simulator> {
@@ -264,9 +262,10 @@ impl RobotEnv for RandomTasks {
 
 /// The world of a task, or a world of `worlds/` by name.
 fn arena(name: &str, seed: u64) -> Result<Arena> {
-    let path = match task(name, None) {
-        Ok(t) => t.world_path(root()),
-        Err(_) => model::resolve_world(name, root()),
+    // A task's arena has its moving obstacles (restarted every episode).
+    let (path, moving) = match task(name, None) {
+        Ok(t) => (t.world_path(root()), t.moving_obstacles()),
+        Err(_) => (model::resolve_world(name, root()), Vec::new()),
     };
     let search = ModelSearchPath::from_env(root());
     let world = model::load_world(&path, &search)?;
@@ -279,7 +278,8 @@ fn arena(name: &str, seed: u64) -> Result<Arena> {
         // No walls (the empty world): a 6 m square, like the mixed worlds.
         b = [-3.0, 3.0, -3.0, 3.0];
     }
-    let env = SimEnv::new(simulator_in(&path, Pose2::default(), seed)?, SimEnvConfig::default())?;
+    let cfg = SimEnvConfig { reset_world: !moving.is_empty(), ..SimEnvConfig::default() };
+    let env = SimEnv::new(simulator_with(&path, Pose2::default(), seed, moving)?, cfg)?;
     Ok(Arena { name: name.to_string(), env, bounds: b })
 }
 
@@ -493,6 +493,16 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
     let mut obs = without_contacts(env.reset(start, goal)?);
     nav.set_goal(goal);
     let mut spawned = false;
+    let movers: Vec<String> = spec.moving_obstacles().into_iter().map(|m| m.name).collect();
+    let mut tracks: Vec<Vec<[f64; 2]>> = vec![Vec::new(); movers.len()];
+    let mut record_tracks = |sim: &Simulator| {
+        for (name, track) in movers.iter().zip(tracks.iter_mut()) {
+            if let Some((_, p)) = sim.models().find(|(n, _)| n == name) {
+                track.push([p.translation.x, p.translation.y]);
+            }
+        }
+    };
+    record_tracks(env.simulator());
     let result = loop {
         match nav.on_observation(&obs)? {
             Some(NavStep::Drive { linear, angular, .. }) => {
@@ -503,6 +513,7 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
                     spawned = true;
                 }
                 obs = without_contacts(env.step(linear, angular)?);
+                record_tracks(env.simulator());
             }
             Some(NavStep::Finished(r)) => break r,
             None => bail!("navigator idle during a run"),
@@ -514,6 +525,34 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
     };
     if let Some(csv) = o.get("path-csv") {
         std::fs::write(csv, record.to_csv()).with_context(|| format!("writing {csv}"))?;
+    }
+    if let Some(png) = o.get("figure") {
+        let search = ModelSearchPath::from_env(root());
+        let world_model = model::load_world(&world, &search)?;
+        let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
+        let map = report::WorldMap2d::from_task(&world_model, &spec, robot.footprint_radius(), tolerance);
+        let mut paths = vec![report::plot::LabeledPath {
+            label: format!("robot: {:?} in {} steps", result.outcome, result.steps).to_lowercase(),
+            points: record.poses.iter().map(|p| [p.x, p.y]).collect(),
+            color: 0,
+        }];
+        for (i, (name, track)) in movers.iter().zip(&tracks).enumerate() {
+            paths.push(report::plot::LabeledPath { label: format!("{name} (track)"), points: track.clone(), color: 1 + i % 5 });
+            // Where it was when the run ended: a short stub the size of the obstacle.
+            if let Some(&[x, y]) = track.last() {
+                paths.push(report::plot::LabeledPath {
+                    label: format!("{name} at the end"),
+                    points: (0..=16).map(|k| {
+                        let a = f64::from(k) * std::f64::consts::TAU / 16.0;
+                        [x + 0.15 * a.cos(), y + 0.15 * a.sin()]
+                    }).collect(),
+                    color: 1 + i % 5,
+                });
+            }
+        }
+        let title = format!("{} (seed {seed}): robot path, moving obstacles' tracks", spec.name);
+        report::plot::plot_paths(Path::new(png), &map, &paths, None, &title, report::plot::PlotSize::default())?;
+        eprintln!("figure: {png}");
     }
     eprintln!("model {} in {} (task {}, its obstacles after {spawn_after} steps)", path.display(), world.display(), spec.name);
     println!("{}", serde_json::to_string_pretty(&result)?);
