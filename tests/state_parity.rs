@@ -70,6 +70,7 @@ fn configs() -> Vec<Config> {
     v.reward.use_contact = false;
     v.reward.goal_distance = 0.3;
     v.reward.collision_distance = 0.25;
+    v.reward.collision_rays = pro_dueling::rl::CollisionRays::State;
     v.reward.goal = 500.0;
     v.reward.collision = -100.0;
     out.push(Config { name: "variant", file: None, state: v.state.clone(), reward: v.reward.clone(), kind: v.reward_kind(), cfg: v });

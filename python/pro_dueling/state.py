@@ -31,6 +31,7 @@ REWARD_DEFAULTS = {
     "collision": -200.0,
     "goal_distance": 0.2,
     "collision_distance": 0.18,
+    "collision_rays": "scan",
     "use_contact": True,
     "scale": 0.005,
     "shaping": "none",
@@ -119,6 +120,8 @@ def reward_config(section=None):
     for k in ("heading", "goal", "collision", "goal_distance", "collision_distance", "scale", "shaping_weight"):
         c[k] = float(c[k])
     c["use_contact"] = bool(c["use_contact"])
+    if c["collision_rays"] not in ("scan", "state"):
+        raise ValueError("reward.collision_rays = %r: not one of scan, state" % (c["collision_rays"],))
     if c["kind"] is not None and c["kind"] not in REWARD_KINDS:
         raise ValueError("reward.kind = %r: not one of paper, sparse" % c["kind"])
     return c
@@ -169,12 +172,14 @@ def load_config(path=None):
 class Features:
     """What the reward needs from one observation (`rl::state::Features`)."""
 
-    __slots__ = ("goal_distance", "goal_bearing", "min_range")
+    __slots__ = ("goal_distance", "goal_bearing", "min_range", "min_state")
 
-    def __init__(self, goal_distance, goal_bearing, min_range):
+    def __init__(self, goal_distance, goal_bearing, min_range, min_state=None):
         self.goal_distance = goal_distance
         self.goal_bearing = goal_bearing
         self.min_range = min_range
+        # The smallest of the state's sector readings (reward.collision_rays: state).
+        self.min_state = min_range if min_state is None else min_state
 
     def __repr__(self):
         return "Features(goal_distance=%r, goal_bearing=%r, min_range=%r)" % (
@@ -274,7 +279,8 @@ class StateBuilder:
             inp[sectors + 1] = np.float32(goal_bearing / PI)
         else:
             inp = raw.copy()
-        return raw, inp, Features(goal_distance, goal_bearing, float(min_range))
+        min_state = float(np.float32(raw[:sectors].min()))
+        return raw, inp, Features(goal_distance, goal_bearing, float(min_range), min_state)
 
 
 class Reward:
@@ -291,7 +297,8 @@ class Reward:
         "collision" (both terminal) or None. A collision wins over the goal
         in the same step."""
         c = self.cfg
-        collided = float(features.min_range) < c["collision_distance"] or (c["use_contact"] and bool(contact))
+        min_x = features.min_state if c["collision_rays"] == "state" else features.min_range
+        collided = float(min_x) < c["collision_distance"] or (c["use_contact"] and bool(contact))
         if collided:
             outcome, r_t = COLLISION, c["collision"]
         elif features.goal_distance < c["goal_distance"]:

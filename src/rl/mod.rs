@@ -52,7 +52,7 @@ pub use error::{EnvError, RlError};
 pub use learner::{LearnStats, LossKind};
 pub use network::{Aggregation, Head, NetworkShape};
 pub use policy::{Decision, Policy};
-pub use reward::{Outcome, RewardConfig, RewardKind, Shaping};
+pub use reward::{CollisionRays, Outcome, RewardConfig, RewardKind, Shaping};
 pub use schedule::EpsilonSchedule;
 pub use sim_env::{SimEnv, SimEnvConfig};
 pub use state::{StateBuilder, StateConfig};

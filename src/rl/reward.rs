@@ -82,6 +82,8 @@ pub struct RewardConfig {
     /// `c_o`: collision when the smallest laser range < this, metres, measured
     /// from the laser at the robot centre (default: `0.18`).
     pub collision_distance: f64,
+    /// Which ranges `c_o` is tested on (default: `scan`, every ray).
+    pub collision_rays: CollisionRays,
     /// Also end the episode as a collision when the simulator reports a
     /// contact (default: `true`; the paper only has the laser test, but a
     /// contact the laser misses, e.g. below `range_min`, is still a crash).
@@ -100,6 +102,19 @@ pub struct RewardConfig {
     /// Potential per metre of geodesic distance, reward units (default:
     /// `10.0`: 0.3 per 3 cm step of progress along the way round).
     pub shaping_weight: f64,
+}
+
+/// The laser ranges of the collision test (`min_x < c_o` of Eq. 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CollisionRays {
+    /// Every ray of the scan (TurtleBot3's LDS: 360 degrees).
+    #[default]
+    Scan,
+    /// The state's sector readings only (12 over the front 180 degrees): the
+    /// agent sees every reading that can end its episode, as in the paper,
+    /// whose laser input is those readings. A contact still ends it.
+    State,
 }
 
 /// Potential-based reward shaping (Ng, Harada and Russell 1999): the agent
@@ -127,6 +142,7 @@ impl Default for RewardConfig {
             collision: -200.0,
             goal_distance: 0.2,
             collision_distance: 0.18,
+            collision_rays: CollisionRays::Scan,
             use_contact: true,
             scale: 0.005,
             shaping: Shaping::None,
@@ -205,8 +221,11 @@ impl RewardConfig {
     /// Judges the state reached after a step. A collision wins over reaching
     /// the goal in the same step (touching an obstacle is never a success).
     pub fn judge(&self, kind: RewardKind, f: &Features, contact: bool) -> Judgement {
-        let collided =
-            (f.min_range as f64) < self.collision_distance || (self.use_contact && contact);
+        let min_x = match self.collision_rays {
+            CollisionRays::Scan => f.min_range,
+            CollisionRays::State => f.min_state,
+        };
+        let collided = (min_x as f64) < self.collision_distance || (self.use_contact && contact);
         let terminal = if collided {
             Some(Outcome::Collision)
         } else if f.goal_distance < self.goal_distance {
@@ -250,7 +269,22 @@ mod tests {
             goal_distance: d,
             goal_bearing: theta,
             min_range: min,
+            min_state: min,
         }
+    }
+
+    #[test]
+    fn the_collision_test_uses_the_chosen_rays() {
+        // Something 0.1 m away behind the robot: in the scan, not in the state.
+        let behind = Features { goal_distance: 2.0, goal_bearing: 0.0, min_range: 0.1, min_state: 1.0 };
+        let mut r = RewardConfig::default();
+        assert_eq!(r.judge(RewardKind::Paper, &behind, false).terminal, Some(Outcome::Collision));
+        r.collision_rays = CollisionRays::State;
+        assert_eq!(r.judge(RewardKind::Paper, &behind, false).terminal, None);
+        assert_eq!(r.judge(RewardKind::Paper, &behind, true).terminal, Some(Outcome::Collision), "a contact still counts");
+        let ahead = Features { min_state: 0.1, ..behind };
+        assert_eq!(r.judge(RewardKind::Paper, &ahead, false).terminal, Some(Outcome::Collision));
+        assert_eq!(serde_yaml_ng::from_str::<RewardConfig>("collision_rays: state").unwrap().collision_rays, CollisionRays::State);
     }
 
     #[test]

@@ -84,8 +84,12 @@ pub struct Features {
     /// Bearing of the goal in the robot frame, radians in [-pi, pi]
     /// (`theta_g`, counter-clockwise positive).
     pub goal_bearing: f64,
-    /// Smallest cleaned range over the whole scan, metres (`min_x` of Eq. 5).
+    /// Smallest cleaned range over the whole scan, metres (`min_x` of Eq. 5
+    /// with `reward.collision_rays: scan`).
     pub min_range: f32,
+    /// Smallest of the state's sector readings, metres: the laser the agent
+    /// sees (`min_x` with `reward.collision_rays: state`).
+    pub min_state: f32,
 }
 
 /// Which sector each ray of a given scan layout falls into. Rebuilt only when
@@ -294,10 +298,12 @@ impl StateBuilder {
         } else {
             input.copy_from_slice(raw);
         }
+        let min_state = raw[..sectors].iter().copied().fold(f32::INFINITY, f32::min);
         Ok(Features {
             goal_distance,
             goal_bearing,
             min_range,
+            min_state,
         })
     }
 }
