@@ -78,6 +78,7 @@ class StateParity(unittest.TestCase):
                 ("goal_distance", f.goal_distance),
                 ("goal_bearing", f.goal_bearing),
                 ("min_range", f.min_range),
+                ("min_state", f.min_state),
                 ("reward", r),
             ):
                 if abs(e[key] - got) > self.tol:

@@ -208,6 +208,7 @@ fn case_json(c: &Config, i: &Input) -> Value {
             "goal_distance": o.features.goal_distance,
             "goal_bearing": o.features.goal_bearing,
             "min_range": o.features.min_range,
+            "min_state": o.features.min_state,
             "reward": o.reward,
             "outcome": o.outcome,
         }
@@ -317,6 +318,7 @@ fn the_fixture_matches_the_rust_state_and_reward() {
             ("goal_distance", o.features.goal_distance),
             ("goal_bearing", o.features.goal_bearing),
             ("min_range", o.features.min_range as f64),
+            ("min_state", o.features.min_state as f64),
             ("reward", o.reward),
         ] {
             let want = e[k].as_f64().unwrap();
