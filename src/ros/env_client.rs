@@ -273,6 +273,17 @@ impl RosEnv {
         }
     }
 
+    /// Calls one of the simulator's `std_srvs/Empty` services (`gazebo/NAME`).
+    fn call_empty(&self, name: &str) -> Result<(), EnvError> {
+        let name = self.service(name);
+        let client = rosrust::client::<Empty>(&name).map_err(|e| backend(format!("service {name}: {e}")))?;
+        client
+            .req(&EmptyReq {})
+            .map_err(|e| backend(format!("{name} failed: {e}")))?
+            .map_err(|e| backend(format!("{name} refused: {e}")))?;
+        Ok(())
+    }
+
     fn place_goal(&mut self, goal: [f64; 2]) -> Result<(), EnvError> {
         if self.goal_placed == Some(goal) {
             return Ok(());
@@ -399,22 +410,12 @@ impl RobotEnv for RosEnv {
         if self.cfg.reset == ResetMethod::ResetWorld {
             // Before the goal is placed: reset_world would send a goal moved
             // since its spawn back there.
-            let name = self.service("reset_world");
-            let client = rosrust::client::<Empty>(&name).map_err(|e| backend(format!("service {name}: {e}")))?;
-            client
-                .req(&EmptyReq {})
-                .map_err(|e| backend(format!("{name} failed: {e}")))?
-                .map_err(|e| backend(format!("{name} refused: {e}")))?;
+            self.call_empty("reset_world")?;
             self.goal_placed = None;
         }
         self.place_goal(goal)?;
         if self.cfg.reset == ResetMethod::ResetSimulation {
-            let name = self.service("reset_simulation");
-            let client = rosrust::client::<Empty>(&name).map_err(|e| backend(format!("service {name}: {e}")))?;
-            client
-                .req(&EmptyReq {})
-                .map_err(|e| backend(format!("{name} failed: {e}")))?
-                .map_err(|e| backend(format!("{name} refused: {e}")))?;
+            self.call_empty("reset_simulation")?;
         }
         let before = self.shared.lock().scans;
         let model = self.cfg.robot_model.clone();

@@ -108,3 +108,9 @@ def settle(inboxes, quiet=0.5, timeout=10.0):
         elif time.monotonic() - since >= quiet:
             return True
     return False
+
+
+def front_range(scan):
+    """Range of the ray straight ahead (angle 0 of the scan)."""
+    i = int(round((0.0 - scan.angle_min) / scan.angle_increment))
+    return scan.ranges[i]

@@ -21,7 +21,7 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 
-from pd_testlib import GAZEBO_MD5, Inbox, gazebo_msgs, stamp_ns, wait_until
+from pd_testlib import GAZEBO_MD5, Inbox, front_range, gazebo_msgs, stamp_ns, wait_until
 
 PERIOD_NS = 200_000_000  # the URDF's laser runs at 5 Hz; ~control_period is unset
 BOX_SDF = """<?xml version="1.0"?>
@@ -36,12 +36,6 @@ BOX_SDF = """<?xml version="1.0"?>
   </model>
 </sdf>
 """
-
-
-def front_range(scan):
-    """Range of the ray straight ahead (angle 0 of the scan)."""
-    i = int(round((0.0 - scan.angle_min) / scan.angle_increment))
-    return scan.ranges[i]
 
 
 class Lockstep(unittest.TestCase):

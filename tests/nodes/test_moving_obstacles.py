@@ -23,7 +23,7 @@ from geometry_msgs.msg import Twist
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
-from pd_testlib import Inbox, gazebo_msgs, stamp_ns, wait_until
+from pd_testlib import Inbox, front_range, gazebo_msgs, stamp_ns, wait_until
 
 PERIOD_NS = 200_000_000
 BOX_SDF = """<?xml version="1.0"?>
@@ -31,11 +31,6 @@ BOX_SDF = """<?xml version="1.0"?>
 <collision name="c"><pose>0 0 0.25 0 0 0</pose><geometry><box><size>0.3 0.3 0.5</size></box></geometry></collision>
 </link></model></sdf>
 """
-
-
-def front_range(scan):
-    i = int(round((0.0 - scan.angle_min) / scan.angle_increment))
-    return scan.ranges[i]
 
 
 class MovingObstacles(unittest.TestCase):
