@@ -279,15 +279,6 @@ impl MotionSpec {
         }
     }
 
-    /// True when [`Self::realize`] draws random numbers.
-    pub fn is_random(&self) -> bool {
-        match self {
-            MotionSpec::Script(_) => false,
-            MotionSpec::Patrol { speed, random_phase, .. } => *random_phase || speed[0] != speed[1],
-            MotionSpec::RandomWalk { .. } => true,
-        }
-    }
-
     /// The script to play from `start` (the model's initial pose), drawing
     /// what is random from `rng`. Call [`Self::validate`] first.
     pub fn realize(&self, start: &Isometry3<f64>, rng: &mut impl Rng) -> Script {

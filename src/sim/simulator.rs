@@ -825,15 +825,15 @@ impl Simulator {
         if !(linear.iter().chain(angular.iter()).all(|v| v.is_finite())) {
             return Err(SimError::NonFiniteTwist { name: name.into() });
         }
+        let twist = ConstantTwist { origin: pose, linear, angular };
         if name == self.robot.name {
-            if linear != Vector3::zeros() || angular != Vector3::zeros() {
+            if !twist.is_zero() {
                 log::debug!("set_model_state: the twist of robot '{name}' is ignored (its wheels drive it)");
             }
             self.set_robot_pose(iso_to_pose2(&pose));
             return Ok(());
         }
         let i = self.index_of(name)?;
-        let twist = ConstantTwist { origin: pose, linear, angular };
         let was_moving = self.models[i].moving.is_some();
         let now_moving = !twist.is_zero();
         self.models[i].moving = now_moving.then_some(Moving::Twist { twist, since_ns: self.time_ns });
