@@ -3,7 +3,7 @@
 //! Units are SI (metres, radians); poses are `nalgebra::Isometry3<f64>`
 //! mapping child-frame coordinates into the parent frame.
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use std::path::PathBuf;
 
 /// A collision or visual shape, in its own frame (centred at the origin;
@@ -75,4 +75,22 @@ impl Pose2 {
     pub const fn new(x: f64, y: f64, yaw: f64) -> Self {
         Self { x, y, yaw }
     }
+
+    /// This pose as a rigid transform at z = 0 (a rotation of `yaw` about +z).
+    pub fn to_isometry(self) -> Isometry3<f64> {
+        Isometry3::new(Vector3::new(self.x, self.y, 0.0), Vector3::new(0.0, 0.0, self.yaw))
+    }
+
+    /// The ground-plane part of a rigid transform: x, y and the heading
+    /// ([`yaw_of`] its rotation).
+    pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
+        let t = &iso.translation.vector;
+        Self::new(t.x, t.y, yaw_of(&iso.rotation))
+    }
+}
+
+/// Heading (rotation about +z) of a unit quaternion, in radians in (-pi, pi].
+pub fn yaw_of(q: &UnitQuaternion<f64>) -> f64 {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
 }

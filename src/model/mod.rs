@@ -59,7 +59,10 @@
 
 pub mod distance_field;
 pub mod error;
+#[cfg(test)]
+pub(crate) mod fixtures;
 pub mod footprint;
+pub mod frames;
 pub mod geometry;
 pub mod limits;
 pub mod motion;
@@ -74,19 +77,22 @@ pub mod tasks;
 mod paper_worlds;
 mod urdf;
 pub mod world;
+mod world_file;
 mod xml;
 
 pub use distance_field::GeodesicField;
 pub use error::ModelError;
-pub use footprint::{Footprint2d, FOOTPRINT_Z_MAX, FOOTPRINT_Z_MIN};
+pub use footprint::{convex_hull, Footprint2d, FOOTPRINT_Z_MAX, FOOTPRINT_Z_MIN};
+pub use frames::{FixedFrame, MovingJoint, RobotFrames};
 pub use geometry::{PlacedShape, Pose2, Shape, TriangleMesh};
 pub use motion::{ConstantTwist, Keyframe, MotionError, MotionSpec, Script};
 pub use occupancy::{load_occupancy_map, Cell, OccupancyMap, MAP_WALL_HEIGHT};
 pub use package::{package_root, package_root_or, resolve_relative, resolve_world, PackageNotFound};
 pub use robot::{DiffDrive, Joint, JointKind, Laser, Link, OdometrySource, Robot};
-pub use sdf::{ground_plane, load_world, parse_sdf_model, parse_sdf_world};
+pub use sdf::{parse_sdf_model, parse_sdf_world};
 pub use search_path::ModelSearchPath;
 pub use stl::load_stl;
 pub use tasks::{find_task, load_tasks, AlgorithmPair, ObstacleShape, ObstacleSpec, TaskSpec};
 pub use urdf::{load_robot, load_robot_with};
 pub use world::{World, WorldModel};
+pub use world_file::load_world;

@@ -2,7 +2,6 @@
 
 use super::error::{read_bytes, read_text, ModelError};
 use super::geometry::{PlacedShape, Shape};
-use super::sdf::ground_plane;
 use super::world::{World, WorldModel};
 use super::xml::xyz_rpy;
 use nalgebra::{Isometry3, Vector3};
@@ -134,7 +133,7 @@ impl OccupancyMap {
             color: Some([0.5, 0.5, 0.5, 1.0]),
             motion: None,
         };
-        World { name: name.to_string(), models: vec![ground_plane(), map], source: self.source.clone() }
+        World { name: name.to_string(), models: vec![WorldModel::ground_plane(), map], source: self.source.clone() }
     }
 }
 

@@ -19,7 +19,6 @@ use super::error::{read_text, ModelError};
 use super::geometry::{PlacedShape, Shape};
 use super::limits::num;
 use super::motion::{Keyframe, MotionSpec, Script};
-use super::occupancy;
 use super::search_path::{resolve_uri, ModelSearchPath, UriTarget};
 use super::urdf::load_mesh_uri;
 use super::world::{World, WorldModel};
@@ -31,19 +30,6 @@ use std::path::{Path, PathBuf};
 
 /// Includes nested deeper than this are taken for a cycle.
 const MAX_INCLUDE_DEPTH: usize = 16;
-
-/// Loads a world: `.yaml`/`.yml` is read as a map_server occupancy map and
-/// extruded to walls; anything else (`.world`, `.sdf`) as SDF.
-pub fn load_world(path: &Path, search: &ModelSearchPath) -> Result<World, ModelError> {
-    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
-    match ext.as_deref() {
-        Some("yaml" | "yml") => occupancy::load_map_world(path),
-        _ => {
-            let xml = read_text(path, crate::input_file::Kind::Sdf)?;
-            parse_sdf_world(&xml, path, search)
-        }
-    }
-}
 
 /// Parses SDF world text; `source` names the file (errors, relative URIs).
 pub fn parse_sdf_world(xml: &str, source: &Path, search: &ModelSearchPath) -> Result<World, ModelError> {
@@ -134,20 +120,6 @@ pub fn parse_sdf_model(xml: &str, name_override: Option<&str>, search: &ModelSea
         m.name = name.to_string();
     }
     Ok(m)
-}
-
-/// Gazebo's `model://ground_plane`: a static infinite plane z = 0.
-pub fn ground_plane() -> WorldModel {
-    let plane = PlacedShape { name: "collision".into(), pose: Isometry3::identity(), shape: Shape::Plane { normal: Vector3::z() } };
-    WorldModel {
-        name: "ground_plane".into(),
-        pose: Isometry3::identity(),
-        is_static: true,
-        collisions: vec![plane.clone()],
-        visuals: vec![PlacedShape { name: "visual".into(), ..plane }],
-        color: Some([0.8, 0.8, 0.8, 1.0]),
-        motion: None,
-    }
 }
 
 fn read_model(
@@ -444,7 +416,7 @@ fn read_include(
     let mut model = match uri.as_str() {
         // Built-ins (Gazebo's model database always has them).
         "model://sun" => return Ok(None),
-        "model://ground_plane" => ground_plane(),
+        "model://ground_plane" => WorldModel::ground_plane(),
         _ => {
             let base_dir = f.file.parent().unwrap_or(Path::new("."));
             let missing = || ModelError::MissingInclude {
@@ -535,6 +507,7 @@ fn read_model_file(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::load_world;
 
     /// The mixed1 world with `from` replaced by `to` (once), parsed.
     fn mutated_world(from: &str, to: &str) -> Result<World, ModelError> {

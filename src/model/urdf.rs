@@ -111,6 +111,24 @@ impl DiffDrive {
             publish_wheel_joint_state: false,
         }
     }
+
+    /// TurtleBot3 Burger's drive as turtlebot3_gazebo's
+    /// `turtlebot3_burger.gazebo.xacro` sets it: wheelSeparation 0.160 m,
+    /// wheelDiameter 0.066 m, wheelAcceleration 1, wheelTorque 10,
+    /// updateRate 30 Hz, wheel joint states published, no wheel tf.
+    pub fn turtlebot3_burger() -> Self {
+        Self {
+            left_joint: "wheel_left_joint".into(),
+            right_joint: "wheel_right_joint".into(),
+            wheel_separation: 0.160,
+            wheel_diameter: 0.066,
+            wheel_acceleration: 1.0,
+            wheel_torque: 10.0,
+            update_rate: 30.0,
+            publish_wheel_joint_state: true,
+            ..Self::gazebo_default()
+        }
+    }
 }
 
 impl Laser {

@@ -5,9 +5,9 @@
 //! fields may be added, not renamed or removed, without telling the others.
 
 use super::footprint::Footprint2d;
-use super::geometry::PlacedShape;
+use super::geometry::{PlacedShape, Shape};
 use super::motion::MotionSpec;
-use nalgebra::{Isometry3, Point2};
+use nalgebra::{Isometry3, Point2, Vector3};
 use std::path::PathBuf;
 
 /// A loaded world.
@@ -43,6 +43,20 @@ pub struct WorldModel {
 }
 
 impl WorldModel {
+    /// Gazebo's `model://ground_plane`: a static infinite plane z = 0.
+    pub fn ground_plane() -> Self {
+        let plane = PlacedShape { name: "collision".into(), pose: Isometry3::identity(), shape: Shape::Plane { normal: Vector3::z() } };
+        Self {
+            name: "ground_plane".into(),
+            pose: Isometry3::identity(),
+            is_static: true,
+            collisions: vec![plane.clone()],
+            visuals: vec![PlacedShape { name: "visual".into(), ..plane }],
+            color: Some([0.8, 0.8, 0.8, 1.0]),
+            motion: None,
+        }
+    }
+
     /// Footprints of the collision shapes in the world's xy plane, at the
     /// model's current `pose`; only shapes reaching into the band
     /// [`FOOTPRINT_Z_MIN`](super::footprint::FOOTPRINT_Z_MIN)..

@@ -249,7 +249,8 @@ mod tests {
     use super::*;
     use crate::model::Pose2;
     use crate::rl::{RlConfig, Task, Trainer};
-    use crate::sim::{fixtures, SimConfig, Simulator};
+    use crate::model::fixtures;
+    use crate::sim::{SimConfig, Simulator};
 
     /// An untrained but deterministic policy (the mechanics do not depend on
     /// what it learned).

@@ -5,32 +5,11 @@ use super::metrics::{rolling_success, MeanSd};
 use super::paper::{algorithm_label, algorithm_order, paper_steps, world_order};
 use super::plot::{
     plot_bars, plot_curves, plot_paths, Bar, BarGroup, BarSeries, CurvePlot, CurveSet, LabeledPath,
-    PlotSize,
 };
-use super::run_data::{LoadedRun, ReportOptions};
-use serde::{Deserialize, Serialize};
+use super::options::{FigureOptions, ReportOptions};
+use super::run_data::LoadedRun;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-/// Options of the figures. The success figure's window and threshold line
-/// are the convergence window and fraction of [`ReportOptions`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct FigureOptions {
-    /// Image size (default: 1400 x 800 px).
-    pub size: PlotSize,
-    /// Moving-average window of the reward figure (default: 10 episodes).
-    pub moving_average: usize,
-}
-
-impl Default for FigureOptions {
-    fn default() -> Self {
-        Self {
-            size: PlotSize::default(),
-            moving_average: 10,
-        }
-    }
-}
 
 /// Runs of one algorithm in one world.
 pub type AlgorithmRuns<'a> = (String, Vec<&'a LoadedRun>);

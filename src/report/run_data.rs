@@ -1,32 +1,15 @@
-//! A run directory read back whole: the input of figures and tables, and
-//! [`finish_run`], what the trainer calls at the end of a run.
+//! A run directory read back whole: the input of figures, tables and
+//! [`finish_run`](super::finish_run).
 
 use super::episode::EpisodeRecord;
 use super::error::ReportError;
-use super::figures::{write_figures, FigureOptions};
-use super::metrics::ConvergenceOptions;
+use super::options::ReportOptions;
 use super::path_record::PathRecord;
 use super::run_dir::{write_json, RunFiles};
 use super::shortest_path::{shortest_path, PlannerOptions, ShortestPath};
 use super::summary::{RunMeta, RunSummary};
 use super::world_map::WorldMap2d;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-
-/// Everything the report layer can be told; loads from YAML/JSON with
-/// defaults for every field.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default)]
-pub struct ReportOptions {
-    /// Episode-of-convergence window and fraction (default: 90 % of 20).
-    pub convergence: ConvergenceOptions,
-    /// Lower-bound planner. Its `inflation_radius` and `goal_tolerance` are
-    /// replaced by the run's `world_2d.json` `robot_radius` and
-    /// `goal_tolerance` (default: see [`PlannerOptions`]).
-    pub planner: PlannerOptions,
-    /// Figures (default: see [`FigureOptions`]).
-    pub figures: FigureOptions,
-}
 
 /// One run directory, loaded and summarised.
 #[derive(Debug, Clone)]
@@ -116,21 +99,11 @@ impl LoadedRun {
     }
 }
 
-/// End of a training run: (re)computes and writes `summary.json` and draws
-/// the run's figures into `RUN/plots/`. Returns the run and the PNGs written.
-pub fn finish_run(
-    root: impl AsRef<Path>,
-    opts: &ReportOptions,
-) -> Result<(LoadedRun, Vec<PathBuf>), ReportError> {
-    let run = LoadedRun::load(root, opts)?;
-    run.write_summary()?;
-    let pngs = write_figures(&[&run], &RunFiles::new(&run.root).plots_dir(), opts, false)?;
-    Ok((run, pngs))
-}
-
 #[cfg(test)]
 mod tests {
+    // The whole pipeline: load, finish_run, figures.
     use super::*;
+    use crate::report::{finish_run, write_figures};
     use crate::model::Pose2;
     use crate::report::episode::Outcome;
     use crate::report::run_dir::{test_dir, RunDir};

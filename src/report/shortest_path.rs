@@ -43,6 +43,8 @@
 
 use super::error::ReportError;
 use super::world_map::Obstacle2d;
+use crate::model::convex_hull;
+use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -366,31 +368,13 @@ impl ConvexPoly {
     }
 }
 
-/// Counter-clockwise convex hull without collinear points (Andrew's chain).
-fn hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
-    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    pts.dedup_by(|a, b| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
-    if pts.len() < 3 {
-        return pts;
-    }
-    let mut lower: Vec<[f64; 2]> = Vec::new();
-    for &p in &pts {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(p);
-    }
-    let mut upper: Vec<[f64; 2]> = Vec::new();
-    for &p in pts.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
+/// Counter-clockwise convex hull without collinear points
+/// ([`convex_hull`], on plain coordinate pairs).
+fn hull(pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    convex_hull(pts.into_iter().map(|p| Point2::new(p[0], p[1])).collect())
+        .into_iter()
+        .map(|p| [p.x, p.y])
+        .collect()
 }
 
 /// Regular n-gon offsets of circumradius `rho` (inner) or of inradius `rho`

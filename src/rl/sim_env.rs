@@ -114,7 +114,8 @@ impl RobotEnv for SimEnv {
 mod tests {
     use super::*;
     use crate::rl::{Algorithm, Outcome, RlConfig, Task, Trainer};
-    use crate::sim::{fixtures, SimConfig};
+    use crate::model::fixtures;
+    use crate::sim::SimConfig;
 
     fn open_world_env(seed: u64) -> SimEnv {
         let robot = fixtures::burger_robot();

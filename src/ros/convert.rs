@@ -4,7 +4,7 @@
 
 use super::error::RosError;
 use crate::model::Pose2;
-use nalgebra::{Isometry3, Quaternion as NaQuaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Quaternion as NaQuaternion, Translation3, UnitQuaternion};
 use rosrust_msg::geometry_msgs::{Point, Pose, Quaternion, Transform, Twist, Vector3 as MsgVector3};
 
 /// Simulated seconds -> ROS time, rounded to the nanosecond. Negative or
@@ -58,11 +58,7 @@ pub fn unit_quaternion(q: &Quaternion, field: &str) -> Result<UnitQuaternion<f64
     Ok(UnitQuaternion::from_quaternion(raw))
 }
 
-/// Heading (rotation about +z) of a unit quaternion, in radians in (-pi, pi].
-pub fn yaw_of(q: &UnitQuaternion<f64>) -> f64 {
-    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
-    (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
-}
+pub use crate::model::geometry::yaw_of;
 
 /// A planar pose (z = 0) as a message pose.
 pub fn pose_from_pose2(p: Pose2) -> Pose {
@@ -103,16 +99,6 @@ pub fn isometry_from_pose(p: &Pose, field: &str) -> Result<Isometry3<f64>, RosEr
     ))
 }
 
-/// The ground-plane part of a rigid transform: x, y and heading.
-pub fn pose2_from_isometry(iso: &Isometry3<f64>) -> Pose2 {
-    let t = &iso.translation.vector;
-    Pose2::new(t.x, t.y, yaw_of(&iso.rotation))
-}
-
-/// A planar pose as a rigid transform (z = 0).
-pub fn isometry_from_pose2(p: Pose2) -> Isometry3<f64> {
-    Isometry3::new(Vector3::new(p.x, p.y, 0.0), Vector3::new(0.0, 0.0, p.yaw))
-}
 
 /// A rigid transform as a tf transform.
 pub fn transform_from_isometry(iso: &Isometry3<f64>) -> Transform {
@@ -230,12 +216,12 @@ mod tests {
 
     #[test]
     fn pose_and_isometry_agree() {
-        let iso = Isometry3::new(Vector3::new(1.0, -2.0, 0.5), Vector3::new(0.1, -0.2, 0.7));
+        let iso = Isometry3::new(nalgebra::Vector3::new(1.0, -2.0, 0.5), nalgebra::Vector3::new(0.1, -0.2, 0.7));
         let back = isometry_from_pose(&pose_from_isometry(&iso), "p").unwrap();
         assert!((back.translation.vector - iso.translation.vector).norm() < 1e-12);
         assert!(back.rotation.angle_to(&iso.rotation) < 1e-12);
         let p2 = Pose2::new(0.5, 0.25, -0.8);
-        let q = pose2_from_isometry(&isometry_from_pose2(p2));
+        let q = Pose2::from_isometry(&p2.to_isometry());
         assert!((q.x - p2.x).abs() < 1e-12 && (q.y - p2.y).abs() < 1e-12);
         assert!((q.yaw - p2.yaw).abs() < 1e-12);
         let mut bad = pose_from_pose2(p2);

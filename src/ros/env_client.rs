@@ -21,7 +21,7 @@
 //! `give_up_after_s`, and the train node waits for the simulator to come back
 //! and runs the episode again.
 
-use super::convert::{pose_from_pose2, pose2_from_isometry, isometry_from_pose, secs_from_time};
+use super::convert::{pose_from_pose2, isometry_from_pose, secs_from_time};
 use super::gazebo_msgs::{ModelState, SetModelState, SetModelStateReq, SpawnModel, SpawnModelReq};
 use crate::model::Pose2;
 use crate::rl::{EnvError, Observation, RobotEnv};
@@ -204,7 +204,7 @@ impl RosEnv {
                 return; // a non-finite pose is not an observation; the step waits on
             };
             let mut inbox = s.lock();
-            inbox.odom = Some((secs_from_time(m.header.stamp), pose2_from_isometry(&iso)));
+            inbox.odom = Some((secs_from_time(m.header.stamp), Pose2::from_isometry(&iso)));
             inbox.odoms += 1;
             drop(inbox);
             s.arrived.notify_all();

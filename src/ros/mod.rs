@@ -12,7 +12,6 @@ pub mod markers;
 pub mod navigate;
 pub mod params;
 pub mod publish;
-pub mod robot_frames;
 pub mod service_server;
 pub mod sim_node;
 pub mod throttle;

@@ -34,7 +34,7 @@
 //! that a goal clicked later starts from it at once: in lockstep nothing
 //! else would come.
 
-use super::convert::{isometry_from_pose, pose2_from_isometry, pose_from_pose2, time_from_secs};
+use super::convert::{isometry_from_pose, pose_from_pose2, time_from_secs};
 use super::error::RosError;
 use super::gazebo_msgs::{SpawnModel, SpawnModelReq};
 use super::publish::Outlet;
@@ -199,7 +199,7 @@ fn subscribe(params: &NavigateParams, tx: &Sender<Event>) -> Result<Vec<rosrust:
             let event = match isometry_from_pose(&m.pose.pose, "odom.pose.pose") {
                 Ok(iso) => Event::Odom {
                     frame: m.header.frame_id.clone(),
-                    pose: StampedPose { stamp_ns: stamp_ns(&m.header), pose: pose2_from_isometry(&iso) },
+                    pose: StampedPose { stamp_ns: stamp_ns(&m.header), pose: Pose2::from_isometry(&iso) },
                 },
                 Err(e) => Event::Bad(e.to_string()),
             };

@@ -24,8 +24,7 @@
 //!   advance, so no observation follows: as in Gazebo.
 
 use super::convert::{
-    diff_drive_covariance, isometry_from_pose, isometry_from_pose2, laser_range,
-    pose2_from_isometry, pose_from_isometry, pose_from_pose2, time_from_nanos,
+    diff_drive_covariance, isometry_from_pose, laser_range, pose_from_isometry, pose_from_pose2, time_from_nanos,
     transform_from_isometry, twist_from, twist_from_planar, world_twist,
 };
 use super::error::RosError;
@@ -36,11 +35,11 @@ use super::gazebo_msgs::{
 use super::markers::{self, DrawnModel, Goal, Trajectory};
 use super::params::{Mode, SimNodeParams};
 use super::publish::Outlet;
-use super::robot_frames::RobotFrames;
+use crate::model::RobotFrames;
 use super::service_server::ServiceServer;
 use super::throttle::Throttle;
 use crate::model::{self, Laser, ModelSearchPath, Robot};
-use crate::sim::{CommandStatus, Simulator};
+use crate::sim::{CommandStatus, ModelServices, ModelState, Moved, Simulator};
 use nalgebra::Isometry3;
 use rosrust_msg::geometry_msgs::{PoseWithCovariance, TransformStamped, Twist, TwistWithCovariance};
 use rosrust_msg::nav_msgs::Odometry;
@@ -571,7 +570,7 @@ impl SimNode {
         self.out.tf.publish_with(|seq| {
             let mut transforms = Vec::with_capacity(frames.moving.len() + 1);
             if publish_odom_tf {
-                transforms.push(stamped(seq, stamp, odom_frame, base_frame, &isometry_from_pose2(odom.pose)));
+                transforms.push(stamped(seq, stamp, odom_frame, base_frame, &odom.pose.to_isometry()));
             }
             for (j, w) in frames.moving.iter().zip(wheel_of_joint) {
                 transforms.push(stamped(seq, stamp, &j.parent, &j.child, &j.transform(state(w).0)));
@@ -722,63 +721,33 @@ impl SimNode {
         self.after_jump();
     }
 
-    /// A frame named by a service's `reference_frame` or
-    /// `relative_entity_name`: empty, `world` or `map` is the world, else a
-    /// model (the robot included).
-    fn reference(&self, name: &str) -> Option<Isometry3<f64>> {
-        match name {
-            "" | "world" | "map" => Some(Isometry3::identity()),
-            n if n == self.robot_name => Some(isometry_from_pose2(self.sim.robot_pose())),
-            n => self.sim.model(n).map(|m| m.pose),
-        }
+    /// The Gazebo model services of this simulator ([`ModelServices`]).
+    fn services(&mut self) -> ModelServices<'_> {
+        ModelServices { sim: &mut self.sim, robot_name: &self.robot_name }
     }
 
     fn set_model_state(&mut self, s: &super::gazebo_msgs::ModelState) -> SetModelStateRes {
-        let fail = |status_message: String| SetModelStateRes {
-            success: false,
-            status_message,
-        };
-        let Some(reference) = self.reference(&s.reference_frame) else {
-            return fail(format!(
-                "SetModelState: reference frame [{}] is not world, map or a model",
-                s.reference_frame
-            ));
-        };
-        let pose = match isometry_from_pose(&s.pose, "model_state.pose") {
-            Ok(p) => reference * p,
-            Err(e) => return fail(format!("SetModelState: {e}")),
-        };
-        if let Some(problem) = pose.translation.vector.iter().find_map(|&v| model::limits::coord_problem(v)) {
-            return fail(format!("SetModelState: the pose in the world: coordinate {problem}"));
-        }
-        let t = &s.twist;
-        let twist = [t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z];
-        if let Some(bad) = twist.iter().find(|v| !v.is_finite()) {
-            return fail(format!("SetModelState: model_state.twist has a non-finite component ({bad}); nothing moved"));
-        }
-        let moving = twist.iter().any(|v| *v != 0.0);
-        // The twist is given in the reference frame, as Gazebo reads it.
-        let linear = reference.rotation * nalgebra::Vector3::new(t.linear.x, t.linear.y, t.linear.z);
-        let angular = reference.rotation * nalgebra::Vector3::new(t.angular.x, t.angular.y, t.angular.z);
-        if s.model_name == self.robot_name {
-            self.sim.set_robot_pose(pose2_from_isometry(&pose));
-            self.after_jump();
-            return SetModelStateRes {
-                success: true,
-                status_message: if moving {
-                    "SetModelState: set model state done (twist of the robot ignored: its wheels drive it)".into()
-                } else {
-                    "SetModelState: set model state done".into()
-                },
-            };
-        }
-        if let Err(e) = self.sim.set_model_state(&s.model_name, pose, linear, angular) {
-            return fail(format!("SetModelState: {e}"));
-        }
-        self.markers_dirty = true;
-        SetModelStateRes {
-            success: true,
-            status_message: "SetModelState: set model state done".into(),
+        let answer = isometry_from_pose(&s.pose, "model_state.pose")
+            .map_err(|e| format!("SetModelState: {e}"))
+            .and_then(|pose| {
+                let (l, a) = (&s.twist.linear, &s.twist.angular);
+                let state = ModelState {
+                    pose,
+                    linear: nalgebra::Vector3::new(l.x, l.y, l.z),
+                    angular: nalgebra::Vector3::new(a.x, a.y, a.z),
+                };
+                self.services().set_model_state(&s.model_name, &s.reference_frame, &state)
+            });
+        match answer {
+            Ok(Moved::Robot { message }) => {
+                self.after_jump();
+                SetModelStateRes { success: true, status_message: message }
+            }
+            Ok(Moved::Model { message }) => {
+                self.markers_dirty = true;
+                SetModelStateRes { success: true, status_message: message }
+            }
+            Err(status_message) => SetModelStateRes { success: false, status_message },
         }
     }
 
@@ -788,94 +757,39 @@ impl SimNode {
             header: header(self.get_state_requests, time_from_nanos(self.sim.time_nanos()), relative),
             ..Default::default()
         };
-        let Some(reference) = self.reference(relative) else {
-            res.status_message = format!("GetModelState: reference relative_entity_name [{relative}] does not exist");
-            return res;
-        };
-        let (pose, twist) = if name == self.robot_name {
-            let p = self.sim.robot_pose();
-            let (v, w) = self.sim.robot_twist();
-            (isometry_from_pose2(p), world_twist(p.yaw, v, w))
-        } else if let Some(m) = self.sim.model(name) {
-            let twist = self.sim.model_twist(name).map_or_else(Twist::default, |(v, w)| twist_from(&v, &w));
-            (m.pose, twist)
-        } else {
-            res.status_message = format!("GetModelState: model [{name}] does not exist");
-            return res;
-        };
-        let inv = reference.inverse();
-        let rel = inv * pose;
-        let lin = inv.rotation * nalgebra::Vector3::new(twist.linear.x, twist.linear.y, twist.linear.z);
-        let ang = inv.rotation * nalgebra::Vector3::new(twist.angular.x, twist.angular.y, twist.angular.z);
-        res.pose = pose_from_isometry(&rel);
-        res.twist.linear = rosrust_msg::geometry_msgs::Vector3 { x: lin.x, y: lin.y, z: lin.z };
-        res.twist.angular = rosrust_msg::geometry_msgs::Vector3 { x: ang.x, y: ang.y, z: ang.z };
-        res.success = true;
-        res.status_message = "GetModelState: got properties".into();
+        match self.services().get_model_state(name, relative) {
+            Ok(state) => {
+                res.pose = pose_from_isometry(&state.pose);
+                res.twist = twist_from(&state.linear, &state.angular);
+                res.success = true;
+                res.status_message = "GetModelState: got properties".into();
+            }
+            Err(message) => res.status_message = message,
+        }
         res
     }
 
     fn spawn_sdf_model(&mut self, req: &super::gazebo_msgs::SpawnModelReq) -> SpawnModelRes {
-        let fail = |status_message: String| SpawnModelRes {
-            success: false,
-            status_message,
-        };
-        let Some(reference) = self.reference(&req.reference_frame) else {
-            return fail(format!(
-                "SpawnModel: reference frame [{}] is not world, map or a model",
-                req.reference_frame
-            ));
-        };
-        let initial = match isometry_from_pose(&req.initial_pose, "initial_pose") {
-            Ok(p) => p,
-            Err(e) => return fail(format!("SpawnModel: {e}")),
-        };
-        if req.model_name.trim().is_empty() {
-            return fail("SpawnModel: model_name is empty (every model needs a name to be set or deleted by)".into());
+        let answer = isometry_from_pose(&req.initial_pose, "initial_pose")
+            .map_err(|e| format!("SpawnModel: {e}"))
+            .and_then(|initial| {
+                let mut services = ModelServices { sim: &mut self.sim, robot_name: &self.robot_name };
+                services.spawn_sdf_model(&self.search, &req.model_name, &req.model_xml, &req.reference_frame, &initial)
+            });
+        if answer.is_ok() {
+            self.markers_dirty = true;
         }
-        let mut m = match model::parse_sdf_model(&req.model_xml, Some(req.model_name.as_str()), &self.search) {
-            Ok(m) => m,
-            Err(e) => return fail(format!("SpawnModel: {e}")),
-        };
-        if m.name == self.robot_name {
-            return fail(format!("SpawnModel: Failure - model name {} already exists.", m.name));
-        }
-        // As gazebo_ros: the initial pose is applied on top of the pose the
-        // model's own XML gives.
-        m.pose = reference * initial * m.pose;
-        if let Some(problem) = m.pose.translation.vector.iter().find_map(|&v| model::limits::coord_problem(v)) {
-            return fail(format!("SpawnModel: the model's pose in the world: coordinate {problem}"));
-        }
-        if let Err(e) = self.sim.add_model(&m) {
-            return fail(format!("SpawnModel: {e}"));
-        }
-        self.markers_dirty = true;
-        SpawnModelRes {
-            success: true,
-            status_message: "SpawnModel: Successfully spawned entity".into(),
-        }
+        let success = answer.is_ok();
+        SpawnModelRes { success, status_message: answer.unwrap_or_else(|e| e) }
     }
 
     fn delete_model(&mut self, name: &str) -> DeleteModelRes {
-        if name == self.robot_name {
-            return DeleteModelRes {
-                success: false,
-                status_message: format!("DeleteModel: [{name}] is the simulated robot and cannot be deleted"),
-            };
+        let answer = self.services().delete_model(name);
+        if answer.is_ok() {
+            self.markers_dirty = true;
         }
-        match self.sim.remove_model(name) {
-            Ok(()) => {
-                self.markers_dirty = true;
-                DeleteModelRes {
-                    success: true,
-                    status_message: format!("DeleteModel: successfully deleted model [{name}]"),
-                }
-            }
-            Err(e) => DeleteModelRes {
-                success: false,
-                status_message: format!("DeleteModel: {e}"),
-            },
-        }
+        let success = answer.is_ok();
+        DeleteModelRes { success, status_message: answer.unwrap_or_else(|e| e) }
     }
 }
 

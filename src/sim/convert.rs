@@ -100,7 +100,7 @@ mod tests {
 
     #[test]
     fn burger_laser_sits_on_top() {
-        let robot = super::super::fixtures::burger_robot();
+        let robot = crate::model::fixtures::burger_robot();
         let l = laser_in_root(&robot).unwrap().unwrap();
         assert!((l.translation.z - 0.17).abs() < 1e-12);
         assert!(l.translation.x.abs() < 1e-12 && l.translation.y.abs() < 1e-12);

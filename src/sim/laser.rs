@@ -128,7 +128,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     fn model() -> LaserModel {
-        let robot = super::super::fixtures::burger_robot();
+        let robot = crate::model::fixtures::burger_robot();
         LaserModel::new(robot.laser.as_ref().unwrap(), Isometry3::identity())
     }
 

@@ -4,8 +4,8 @@ mod config;
 mod convert;
 mod diff_drive;
 mod error;
-pub mod fixtures;
 mod laser;
+mod model_services;
 mod motion;
 mod simulator;
 
@@ -13,4 +13,5 @@ pub use config::{OdomNoise, SimConfig};
 pub use diff_drive::wrap_angle;
 pub use error::SimError;
 pub use laser::Scan;
+pub use model_services::{ModelServices, ModelState, Moved};
 pub use simulator::{CommandStatus, Contact, Odometry, Simulator};

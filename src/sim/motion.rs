@@ -75,7 +75,7 @@ pub(super) fn start_script(spec: &MotionSpec, initial: &Isometry3<f64>, seed: u6
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{burger_robot, cylinder, ground_plane, world};
+    use crate::model::fixtures::{burger_robot, cylinder, ground_plane, world};
     use super::super::{SimConfig, SimError, Simulator};
     use super::*;
     use crate::model::{Keyframe, MotionSpec, WorldModel};

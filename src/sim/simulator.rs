@@ -911,7 +911,7 @@ fn iso_is_finite(iso: &Isometry3<f64>) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{
+    use crate::model::fixtures::{
         block, burger_robot, cylinder, ground_plane, single_shape_model, world,
     };
     use super::*;

@@ -1,17 +1,12 @@
-//! Hand-built robots and scenes for tests and benchmarks, so that the
+//! Hand-built robots and scenes for unit tests, so that the
 //! simulator can be exercised without description files.
 //!
 //! [`burger_robot`] is TurtleBot3-Burger-sized: footprint radius 0.105 m,
-//! wheel separation 0.160 m, wheel diameter 0.066 m, a 180-degree laser with
-//! 61 samples over 0.12..3.5 m at 5 Hz, 0.17 m above the ground on
-//! `base_scan`. Limits and noise follow TurtleBot3's Gazebo model
-//! (`turtlebot3_burger.gazebo.xacro`: wheelAcceleration 1, wheelTorque 10,
-//! laser noise stddev 0.01 m).
+//! the burger's drive ([`DiffDrive::turtlebot3_burger`]) and its LDS-01
+//! ([`Laser::turtlebot3_lds`]) cut to 61 samples over 180 degrees, 0.17 m
+//! above the ground on `base_scan`. Compiled for unit tests only.
 
-use crate::model::{
-    DiffDrive, Joint, JointKind, Laser, Link, OdometrySource, PlacedShape, Robot, Shape, World,
-    WorldModel,
-};
+use crate::model::{DiffDrive, Joint, JointKind, Laser, Link, PlacedShape, Robot, Shape, World, WorldModel};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
@@ -142,37 +137,12 @@ pub fn burger_robot() -> Robot {
         root_link: "base_footprint".into(),
         links,
         joints,
-        diff_drive: DiffDrive {
-            left_joint: "wheel_left_joint".into(),
-            right_joint: "wheel_right_joint".into(),
-            wheel_separation: 0.160,
-            wheel_diameter: 0.066,
-            wheel_acceleration: 1.0,
-            wheel_torque: 10.0,
-            command_topic: "cmd_vel".into(),
-            odometry_topic: "odom".into(),
-            odometry_frame: "odom".into(),
-            robot_base_frame: "base_footprint".into(),
-            update_rate: 30.0,
-            odometry_source: OdometrySource::World,
-            publish_odom_tf: true,
-            publish_wheel_tf: false,
-            publish_wheel_joint_state: true,
-        },
+        diff_drive: DiffDrive::turtlebot3_burger(),
         laser: Some(Laser {
-            link: "base_scan".into(),
-            pose: Isometry3::identity(),
-            update_rate: 5.0,
             samples: 61,
             min_angle: -FRAC_PI_2,
             max_angle: FRAC_PI_2,
-            range_min: 0.12,
-            range_max: 3.5,
-            range_resolution: 0.015,
-            noise_mean: 0.0,
-            noise_stddev: 0.01,
-            topic: "scan".into(),
-            frame: "base_scan".into(),
+            ..Laser::turtlebot3_lds("base_scan")
         }),
         source: PathBuf::from("<fixtures::burger_robot>"),
         urdf_xml: String::new(),
@@ -221,15 +191,9 @@ pub fn block(name: &str, x: f64, y: f64, yaw: f64, size: [f64; 3]) -> WorldModel
     )
 }
 
-/// Gazebo's `model://ground_plane`: an infinite plane at z = 0.
+/// Gazebo's `model://ground_plane` ([`WorldModel::ground_plane`]).
 pub fn ground_plane() -> WorldModel {
-    single_shape_model(
-        "ground_plane",
-        Isometry3::identity(),
-        Shape::Plane {
-            normal: Vector3::z(),
-        },
-    )
+    WorldModel::ground_plane()
 }
 
 /// A world made of these models.

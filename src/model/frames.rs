@@ -6,7 +6,7 @@
 //! link of the URDF, a fixed frame is added under the sensor's link at the
 //! sensor `<pose>`, so the scan can still be placed.
 
-use crate::model::{JointKind, Robot};
+use super::robot::{JointKind, Robot};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// A transform that never changes: `child` in `parent` coordinates.
@@ -97,82 +97,10 @@ impl RobotFrames {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
-    use crate::model::{DiffDrive, Joint, Laser, Link, OdometrySource};
+    use crate::model::fixtures::burger_robot as burger;
     use std::f64::consts::FRAC_PI_2;
-
-    fn link(name: &str) -> Link {
-        Link {
-            name: name.into(),
-            collisions: vec![],
-            visuals: vec![],
-            mass: 1.0,
-        }
-    }
-
-    fn joint(name: &str, kind: JointKind, parent: &str, child: &str, xyz: [f64; 3]) -> Joint {
-        Joint {
-            name: name.into(),
-            kind,
-            parent: parent.into(),
-            child: child.into(),
-            origin: Isometry3::translation(xyz[0], xyz[1], xyz[2]),
-            axis: Vector3::y(),
-        }
-    }
-
-    /// A TurtleBot3-Burger-like robot, built by hand (no URDF parser needed).
-    pub(crate) fn burger() -> Robot {
-        Robot {
-            name: "burger".into(),
-            root_link: "base_footprint".into(),
-            links: ["base_footprint", "base_link", "wheel_left_link", "wheel_right_link", "base_scan"]
-                .iter()
-                .map(|n| link(n))
-                .collect(),
-            joints: vec![
-                joint("base_joint", JointKind::Fixed, "base_footprint", "base_link", [0.0, 0.0, 0.01]),
-                joint("wheel_left_joint", JointKind::Continuous, "base_link", "wheel_left_link", [0.0, 0.08, 0.023]),
-                joint("wheel_right_joint", JointKind::Continuous, "base_link", "wheel_right_link", [0.0, -0.08, 0.023]),
-                joint("scan_joint", JointKind::Fixed, "base_link", "base_scan", [-0.032, 0.0, 0.172]),
-            ],
-            diff_drive: DiffDrive {
-                left_joint: "wheel_left_joint".into(),
-                right_joint: "wheel_right_joint".into(),
-                wheel_separation: 0.16,
-                wheel_diameter: 0.066,
-                wheel_acceleration: 0.0,
-                wheel_torque: 10.0,
-                command_topic: "cmd_vel".into(),
-                odometry_topic: "odom".into(),
-                odometry_frame: "odom".into(),
-                robot_base_frame: "base_footprint".into(),
-                update_rate: 30.0,
-                odometry_source: OdometrySource::World,
-                publish_odom_tf: true,
-                publish_wheel_tf: false,
-                publish_wheel_joint_state: true,
-            },
-            laser: Some(Laser {
-                link: "base_scan".into(),
-                pose: Isometry3::identity(),
-                update_rate: 5.0,
-                samples: 360,
-                min_angle: 0.0,
-                max_angle: std::f64::consts::TAU,
-                range_min: 0.12,
-                range_max: 3.5,
-                range_resolution: 0.015,
-                noise_mean: 0.0,
-                noise_stddev: 0.01,
-                topic: "scan".into(),
-                frame: "base_scan".into(),
-            }),
-            source: "burger.urdf".into(),
-            urdf_xml: String::new(),
-        }
-    }
 
     #[test]
     fn fixed_and_moving_joints_are_split() {
