@@ -214,6 +214,49 @@ pub fn clip(text: &str, max: usize) -> String {
     format!("{head}... ({n} characters)")
 }
 
+/// A parser's error message (serde_yaml's, serde_json's) made safe to log:
+/// what the parser quotes from the file (between backticks or double
+/// quotes) is kept only when it is a short name after `unknown field` or
+/// `unknown variant`, or in an `expected ...` list (the schema's names, so a
+/// misspelt key is still shown); every other quoted text (a value, a line
+/// of a file that was never YAML, such as `/etc/shadow`) becomes its length,
+/// and so does a key path in front of the message that is not made of names.
+/// One line, at most 300 characters.
+pub fn parse_error(message: &str) -> String {
+    let mut out = String::new();
+    let mut rest = message;
+    // serde_yaml puts the path of the key in front ("tasks[0].start: ..."):
+    // a key that is no name (a line of some other file) becomes its length.
+    if let Some((path, tail)) = message.split_once(": ") {
+        let pathlike = !path.contains(' ');
+        let name_like = path.len() <= 80 && path.chars().all(|c| c.is_ascii_alphanumeric() || "_-.[]".contains(c));
+        if pathlike && !name_like {
+            out.push_str(&format!("a key of {} characters: ", path.chars().count()));
+            rest = tail;
+        }
+    }
+    while let Some(start) = rest.find(['`', '"']) {
+        let quote = rest[start..].chars().next().unwrap_or('"');
+        let Some(len) = rest[start + 1..].find(quote) else { break };
+        let (before, inner) = (&rest[..start], &rest[start + 1..start + 1 + len]);
+        out.push_str(before);
+        let context = out.trim_end();
+        let names_a_key = ["unknown field", "unknown variant", "missing field", "duplicate field"].iter().any(|k| context.ends_with(k));
+        let in_expected_list = context.rsplit(['.', ';']).next().is_some_and(|s| s.contains("expected"));
+        let name_like = inner.len() <= 40 && !inner.is_empty() && inner.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+        if name_like && (names_a_key || in_expected_list) {
+            out.push(quote);
+            out.push_str(inner);
+            out.push(quote);
+        } else {
+            out.push_str(&format!("{quote}...{quote} ({} characters)", inner.chars().count()));
+        }
+        rest = &rest[start + 1 + len + 1..];
+    }
+    out.push_str(rest);
+    clip(&out.replace(['\n', '\r'], " "), 300)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -223,6 +266,32 @@ mod tests {
         let _ = std::fs::remove_dir_all(&d);
         std::fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn parse_errors_name_keys_but_never_quote_values_or_foreign_lines() {
+        let shadow = serde_yaml_ng::from_str::<std::collections::BTreeMap<String, u32>>("root:*:19000:0:99999:7:::\n")
+            .unwrap_err()
+            .to_string();
+        let safe = parse_error(&shadow);
+        assert!(!safe.contains("root") && !safe.contains("19000"), "{safe}");
+        #[derive(serde::Deserialize, Debug)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct Cfg {
+            episodes: u32,
+            name: Option<String>,
+        }
+        let typo = parse_error(&serde_yaml_ng::from_str::<Cfg>("episdoes: 3\n").unwrap_err().to_string());
+        assert!(typo.contains("unknown field `episdoes`") && typo.contains("`episodes`"), "{typo}");
+        let value = parse_error(&serde_yaml_ng::from_str::<Cfg>("episodes: hunter2\n").unwrap_err().to_string());
+        assert!(!value.contains("hunter2") && value.contains("(7 characters)") && value.contains("line 1"), "{value}");
+        let secret_key = parse_error(&serde_yaml_ng::from_str::<Cfg>("API_KEY=abc123: 1\n").unwrap_err().to_string());
+        assert!(!secret_key.contains("abc123"), "{secret_key}");
+        let long = parse_error(&format!("invalid value: \"{}\"\nat line 2", "x".repeat(1000)));
+        assert!(long.len() < 320 && !long.contains('\n'), "{long}");
+        assert_eq!(parse_error("no quotes at line 3"), "no quotes at line 3");
+        assert_eq!(parse_error("a stray ` quote"), "a stray ` quote");
     }
 
     #[test]

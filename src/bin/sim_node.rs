@@ -16,6 +16,8 @@
 use std::ffi::OsString;
 use std::os::unix::process::ExitStatusExt;
 use std::process::{Command, ExitStatus};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 const RESPAWN_FLAG: &str = "--respawn-on-crash";
@@ -53,15 +55,61 @@ fn supervise(args: Vec<OsString>) -> i32 {
             return 1;
         }
     };
+    // roslaunch stops a node with SIGINT (then SIGTERM), a shell or systemd
+    // with SIGTERM or SIGHUP: each is passed on to the simulator, and its
+    // exit then ends the supervisor instead of counting as a crash.
+    let pending = Arc::new(AtomicUsize::new(0));
+    for sig in FORWARDED {
+        if let Err(e) = signal_hook::flag::register_usize(sig, Arc::clone(&pending), sig as usize) {
+            eprintln!("sim_node: cannot handle signal {sig}: {e}");
+            return 1;
+        }
+    }
+    run_supervised(|| {
+        let mut c = Command::new(&exe);
+        c.args(&args).env(CHILD_ENV, "1");
+        c
+    }, &pending)
+}
+
+/// Signals the supervisor passes on to the simulator.
+const FORWARDED: [i32; 3] = [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP];
+
+/// Runs `command`'s process and starts it again after each crash. A signal
+/// number stored in `pending` (by the handlers of [`supervise`]) is sent on
+/// to the process, whose exit then ends this loop: status its exit code, or
+/// 128 + the signal when it died of one.
+fn run_supervised(mut command: impl FnMut() -> Command, pending: &AtomicUsize) -> i32 {
     let mut crashes: Vec<Instant> = Vec::new();
     loop {
-        let status = match Command::new(&exe).args(&args).env(CHILD_ENV, "1").status() {
-            Ok(s) => s,
+        let mut child = match command().spawn() {
+            Ok(c) => c,
             Err(e) => {
-                eprintln!("sim_node: cannot start {}: {e}", exe.display());
+                eprintln!("sim_node: cannot start {:?}: {e}", command().get_program());
                 return 1;
             }
         };
+        let mut stopping = None;
+        let status = loop {
+            let sig = pending.swap(0, Ordering::SeqCst);
+            if sig != 0 {
+                // SAFETY: kill(2) with the pid of our own child, which has
+                // not been reaped yet (try_wait below has not returned it).
+                unsafe { libc::kill(child.id() as libc::pid_t, sig as libc::c_int) };
+                stopping = Some(sig as i32);
+            }
+            match child.try_wait() {
+                Ok(Some(status)) => break status,
+                Ok(None) => std::thread::sleep(Duration::from_millis(20)),
+                Err(e) => {
+                    eprintln!("sim_node: cannot wait for the simulator: {e}");
+                    return 1;
+                }
+            }
+        };
+        if let Some(sig) = stopping {
+            return status.code().unwrap_or(128 + status.signal().unwrap_or(sig));
+        }
         let Some(what) = crash(status) else {
             return status.code().unwrap_or(1);
         };
@@ -77,6 +125,11 @@ fn supervise(args: Vec<OsString>) -> i32 {
         }
         eprintln!("sim_node: the simulator {what}; starting it again (--respawn-on-crash)");
         std::thread::sleep(Duration::from_millis(300));
+        let sig = pending.swap(0, Ordering::SeqCst);
+        if sig != 0 {
+            // Stopped while the simulator was down: nothing to pass on.
+            return 128 + sig as i32;
+        }
     }
 }
 
@@ -91,5 +144,47 @@ mod tests {
         // A clean exit and an error exit end the supervisor instead.
         assert_eq!(crash(ExitStatus::from_raw(0)), None);
         assert_eq!(crash(ExitStatus::from_raw(1 << 8)), None);
+    }
+
+    fn sh(script: &'static str) -> impl FnMut() -> Command {
+        move || {
+            let mut c = Command::new("sh");
+            c.args(["-c", script]);
+            c
+        }
+    }
+
+    #[test]
+    fn a_signal_is_passed_on_and_ends_the_supervisor() {
+        let pending = Arc::new(AtomicUsize::new(0));
+        let p = Arc::clone(&pending);
+        let t0 = Instant::now();
+        let run = std::thread::spawn(move || {
+            run_supervised(sh("trap 'exit 7' TERM; while :; do sleep 0.02; done"), &p)
+        });
+        std::thread::sleep(Duration::from_millis(400));
+        pending.store(signal_hook::consts::SIGTERM as usize, Ordering::SeqCst);
+        // The child's trap answered (exit 7): not a crash, no restart.
+        assert_eq!(run.join().unwrap(), 7);
+        assert!(t0.elapsed() < Duration::from_secs(5));
+        // A child that does not catch it dies of it: 128 + 15.
+        let p = Arc::new(AtomicUsize::new(signal_hook::consts::SIGTERM as usize));
+        assert_eq!(run_supervised(sh("sleep 30"), &p), 128 + 15);
+    }
+
+    #[test]
+    fn crashes_restart_clean_and_error_exits_end() {
+        let idle = AtomicUsize::new(0);
+        assert_eq!(run_supervised(sh("exit 0"), &idle), 0);
+        assert_eq!(run_supervised(sh("exit 1"), &idle), 1);
+        let mut starts = 0;
+        let crashing = || {
+            starts += 1;
+            let mut c = Command::new("sh");
+            c.args(["-c", "kill -9 $$"]);
+            c
+        };
+        assert_eq!(run_supervised(crashing, &idle), 1);
+        assert_eq!(starts, MAX_CRASHES_PER_MINUTE + 1);
     }
 }

@@ -155,7 +155,7 @@ pub fn load_map_world(path: &Path) -> Result<World, ModelError> {
 pub fn load_occupancy_map(path: &Path) -> Result<OccupancyMap, ModelError> {
     let text = read_text(path, crate::input_file::Kind::Yaml)?;
     let yaml_err = |message: String| ModelError::Yaml { file: path.to_path_buf(), message };
-    let meta: MapYaml = serde_yaml_ng::from_str(&text).map_err(|e| yaml_err(format!("map metadata: {e}")))?;
+    let meta: MapYaml = serde_yaml_ng::from_str(&text).map_err(|e| yaml_err(format!("map metadata: {}", crate::input_file::parse_error(&e.to_string()))))?;
     if let Some(problem) = super::limits::size_problem(meta.resolution) {
         return Err(yaml_err(format!("resolution (metres per pixel) {problem}")));
     }

@@ -180,7 +180,7 @@ struct TaskFile {
 pub fn load_tasks(path: &Path) -> Result<Vec<TaskSpec>, ModelError> {
     let text = read_text(path, crate::input_file::Kind::Yaml)?;
     let err = |message: String| ModelError::Yaml { file: path.to_path_buf(), message };
-    let file: TaskFile = serde_yaml_ng::from_str(&text).map_err(|e| err(format!("task list: {e}")))?;
+    let file: TaskFile = serde_yaml_ng::from_str(&text).map_err(|e| err(format!("task list: {}", crate::input_file::parse_error(&e.to_string()))))?;
     for (k, t) in file.tasks.iter().enumerate() {
         if file.tasks[..k].iter().any(|o| o.name == t.name) {
             return Err(err(format!("task {:?} is listed twice", t.name)));

@@ -151,7 +151,8 @@ impl NavigateParams {
             reason,
         };
         let text = crate::input_file::read_text(path, crate::input_file::Kind::Yaml).map_err(|e| file_err(e.to_string()))?;
-        let value: serde_json::Value = serde_yaml_ng::from_str(&text).map_err(|e| file_err(e.to_string()))?;
+        let value: serde_json::Value =
+            serde_yaml_ng::from_str(&text).map_err(|e| file_err(crate::input_file::parse_error(&e.to_string())))?;
         Self::from_value(value)
     }
 

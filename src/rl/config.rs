@@ -5,7 +5,6 @@ use super::action::ActionConfig;
 use super::agent::{Agent, AgentConfig};
 use super::reward::{RewardConfig, RewardKind};
 use super::state::StateConfig;
-use super::trainer::TrainerConfig;
 use super::RlError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -31,7 +30,7 @@ impl RlConfig {
     pub fn from_yaml_str(text: &str, source: &Path) -> Result<Self, RlError> {
         let cfg: RlConfig = serde_yaml_ng::from_str(text).map_err(|e| RlError::ConfigParse {
             path: source.to_path_buf(),
-            message: e.to_string(),
+            message: crate::input_file::parse_error(&e.to_string()),
         })?;
         cfg.validate()?;
         Ok(cfg)
@@ -79,6 +78,61 @@ impl RlConfig {
     /// A fresh agent sized for this state and action space.
     pub fn build_agent(&self) -> Result<Agent, RlError> {
         Agent::new(self.agent.clone(), self.state.dim(), self.actions.len())
+    }
+}
+
+/// Trainer settings (`trainer:` in `config/agent.yaml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainerConfig {
+    /// Steps per episode before a timeout (default: `400`, Table II). The
+    /// trainer uses [`Task::max_steps`](super::Task::max_steps); build the task from this value.
+    pub max_steps: u32,
+    /// Write a checkpoint after every this many episodes (default: `1`, so a
+    /// killed run loses no finished episode; a checkpoint with a full replay
+    /// buffer is about 1.4 MB and takes a few ms, small next to an episode).
+    pub checkpoint_every: u32,
+    /// Run the greedy policy on the task every this many episodes and at the
+    /// end of the run (0: never). The network of the best of these runs
+    /// (a goal, then the fewest steps) is kept as [`Trainer::best`](super::Trainer::best): the
+    /// greedy policy of a DQN changes from one episode to the next and the
+    /// last network is often not the one that drives best. Default `10`.
+    pub eval_every: u32,
+    /// Greedy runs per evaluation (default `3`): each starts after a reset,
+    /// so it sees other laser noise, and a network counts as reaching the
+    /// goal only if every run does. One run alone selects networks that got
+    /// lucky with the noise once.
+    pub eval_runs: u32,
+}
+
+impl Default for TrainerConfig {
+    fn default() -> Self {
+        Self {
+            max_steps: 400,
+            checkpoint_every: 1,
+            eval_every: 10,
+            eval_runs: 3,
+        }
+    }
+}
+
+impl TrainerConfig {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), RlError> {
+        if self.max_steps == 0 {
+            return Err(RlError::config("trainer.max_steps", self.max_steps, "must be > 0"));
+        }
+        if self.eval_runs == 0 {
+            return Err(RlError::config("trainer.eval_runs", self.eval_runs, "must be > 0"));
+        }
+        if self.checkpoint_every == 0 {
+            return Err(RlError::config(
+                "trainer.checkpoint_every",
+                self.checkpoint_every,
+                "must be > 0",
+            ));
+        }
+        Ok(())
     }
 }
 

@@ -46,7 +46,7 @@ pub(crate) mod test_env;
 
 pub use action::ActionConfig;
 pub use agent::{Agent, AgentConfig, Algorithm, Counters};
-pub use config::RlConfig;
+pub use config::{RlConfig, TrainerConfig};
 pub use env::{Observation, RobotEnv};
 pub use error::{EnvError, RlError};
 pub use learner::{LearnStats, LossKind};
@@ -57,4 +57,4 @@ pub use schedule::EpsilonSchedule;
 pub use sim_env::{SimEnv, SimEnvConfig};
 pub use state::{StateBuilder, StateConfig};
 pub use task::{Task, TaskLogic};
-pub use trainer::{shaping_field, EpisodeRecord, EvalPoint, EvalResult, Progress, RunSummary, Trainer, TrainerConfig};
+pub use trainer::{shaping_field, EpisodeRecord, EvalPoint, EvalResult, Progress, RunSummary, Trainer};

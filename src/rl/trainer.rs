@@ -17,61 +17,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Trainer settings (`trainer:` in `config/agent.yaml`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct TrainerConfig {
-    /// Steps per episode before a timeout (default: `400`, Table II). The
-    /// trainer uses [`Task::max_steps`]; build the task from this value.
-    pub max_steps: u32,
-    /// Write a checkpoint after every this many episodes (default: `1`, so a
-    /// killed run loses no finished episode; a checkpoint with a full replay
-    /// buffer is about 1.4 MB and takes a few ms, small next to an episode).
-    pub checkpoint_every: u32,
-    /// Run the greedy policy on the task every this many episodes and at the
-    /// end of the run (0: never). The network of the best of these runs
-    /// (a goal, then the fewest steps) is kept as [`Trainer::best`]: the
-    /// greedy policy of a DQN changes from one episode to the next and the
-    /// last network is often not the one that drives best. Default `10`.
-    pub eval_every: u32,
-    /// Greedy runs per evaluation (default `3`): each starts after a reset,
-    /// so it sees other laser noise, and a network counts as reaching the
-    /// goal only if every run does. One run alone selects networks that got
-    /// lucky with the noise once.
-    pub eval_runs: u32,
-}
-
-impl Default for TrainerConfig {
-    fn default() -> Self {
-        Self {
-            max_steps: 400,
-            checkpoint_every: 1,
-            eval_every: 10,
-            eval_runs: 3,
-        }
-    }
-}
-
-impl TrainerConfig {
-    /// Checks the values.
-    pub fn validate(&self) -> Result<(), RlError> {
-        if self.max_steps == 0 {
-            return Err(RlError::config("trainer.max_steps", self.max_steps, "must be > 0"));
-        }
-        if self.eval_runs == 0 {
-            return Err(RlError::config("trainer.eval_runs", self.eval_runs, "must be > 0"));
-        }
-        if self.checkpoint_every == 0 {
-            return Err(RlError::config(
-                "trainer.checkpoint_every",
-                self.checkpoint_every,
-                "must be > 0",
-            ));
-        }
-        Ok(())
-    }
-}
-
 /// One finished training episode (one CSV row of the run directory).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
@@ -111,8 +56,8 @@ pub struct EvalResult {
     pub path_length_m: f64,
 }
 
-/// One greedy evaluation during training ([`TrainerConfig::eval_every`],
-/// [`TrainerConfig::eval_runs`] runs): a row of `RUN/evals.csv`.
+/// One greedy evaluation during training ([`TrainerConfig::eval_every`](super::TrainerConfig::eval_every),
+/// [`TrainerConfig::eval_runs`](super::TrainerConfig::eval_runs) runs): a row of `RUN/evals.csv`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EvalPoint {
     /// Training episodes finished when the evaluation was made.
@@ -290,7 +235,7 @@ impl Trainer {
         }
     }
 
-    /// The greedy runs made during training ([`TrainerConfig::eval_every`]).
+    /// The greedy runs made during training ([`TrainerConfig::eval_every`](super::TrainerConfig::eval_every)).
     pub fn evals(&self) -> &[EvalPoint] {
         &self.evals
     }
@@ -326,7 +271,7 @@ impl Trainer {
             && self.evals.last().is_none_or(|e| e.episode != done)
     }
 
-    /// Makes the greedy run of [`TrainerConfig::eval_every`] and keeps the
+    /// Makes the greedy run of [`TrainerConfig::eval_every`](super::TrainerConfig::eval_every) and keeps the
     /// network if it is the best so far.
     fn periodic_eval<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<bool, RlError> {
         let runs = self.cfg.trainer.eval_runs.max(1);
@@ -399,7 +344,7 @@ impl Trainer {
     /// drops that episode (not recorded, no checkpoint: the last checkpoint
     /// stays consistent) and returns `stopped = true`.
     ///
-    /// Greedy runs ([`TrainerConfig::eval_every`]) follow the checkpoint of
+    /// Greedy runs ([`TrainerConfig::eval_every`](super::TrainerConfig::eval_every)) follow the checkpoint of
     /// their episode and are checkpointed themselves; one that fails (the
     /// environment died) is made again by the next call, before the next
     /// training episode, so a resumed or retried run makes the same ones.

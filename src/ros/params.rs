@@ -178,7 +178,7 @@ impl SimNodeParams {
         let value: serde_json::Value =
             serde_yaml_ng::from_str(&text).map_err(|e| RosError::File {
                 path: path.to_path_buf(),
-                reason: e.to_string(),
+                reason: crate::input_file::parse_error(&e.to_string()),
             })?;
         Self::from_value(value)
     }

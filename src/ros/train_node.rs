@@ -121,7 +121,7 @@ pub fn resolve_config(params: &TrainNodeParams, root: &Path, task: &TaskSpec) ->
     let text = crate::input_file::read_text(&path, crate::input_file::Kind::Yaml)
         .with_context(|| format!("cannot read the learner configuration {}", path.display()))?;
     let mut cfg: RlConfig = serde_yaml_ng::from_str(&text)
-        .map_err(|e| RlError::ConfigParse { path: path.clone(), message: e.to_string() })?;
+        .map_err(|e| RlError::ConfigParse { path: path.clone(), message: crate::input_file::parse_error(&e.to_string()) })?;
     if !params.algorithm.is_empty() {
         cfg.agent.algorithm = params.algorithm.parse::<Algorithm>().map_err(|e| anyhow!("parameter ~algorithm: {e}"))?;
     }
