@@ -5,6 +5,7 @@
 //! (the learner), `report` (run directories, metrics, plots), `nav`
 //! (driving a trained model to a goal) and `ros` (everything rosrust).
 pub mod bullet;
+pub mod cli_doc;
 pub mod cli_log;
 pub mod input_file;
 pub mod model;
