@@ -6,15 +6,20 @@
 //! check a model quickly before a ROS run.
 //!
 //! ```text
-//! pd_train_sim train --out DIR [--task mixed1] [--tasks config/tasks.yaml] [--episodes N]
-//!                    [--seed S] [--sim-seed S (default: --seed)]
-//!                    [--algorithm pro_dueling|dqn|dueling|per] [--reward paper|sparse]
-//!                    [--config config/agent.yaml] [--overwrite true (start again in a DIR that holds a run or other files)]
-//!                    [--random-tasks discrete,u_shape,mixed1,mixed2,empty]   (task or world names)
-//!                    [--validate-every N [--validate-tasks 30]]
-//! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--world NAME] [--start X,Y,YAW] [--goal X,Y]
-//!                    [--spawn-after N] [--max-steps N] [--seed S] [--path-csv FILE] [--figure FILE.png]
+//! pd_train_sim train --out DIR [--task mixed1] [--tasks FILE] [--episodes N] [--seed S]
+//!                    [--sim-seed S] [--algorithm pro_dueling|dqn|dueling|per]
+//!                    [--reward paper|sparse] [--config FILE] [--overwrite [true|false]]
+//!                    [--random-tasks NAME,NAME...] [--validate-every N [--validate-tasks 30]]
+//! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--tasks FILE] [--world NAME]
+//!                    [--start X,Y,YAW] [--goal X,Y] [--spawn-after 10] [--max-steps 1000]
+//!                    [--seed 0] [--path-csv FILE] [--figure FILE.png]
+//! pd_train_sim validate --model FILE_OR_RUN_DIR --random-tasks NAME,NAME... [--seed 1]
+//!                    [--validate-tasks 30] [--max-steps 400]
 //! ```
+//!
+//! `pd_train_sim train --help` (and `drive --help`, `validate --help`) says
+//! what each option does and its default; an option it does not know is an
+//! error.
 //!
 //! `--random-tasks` trains on a new random start and goal every episode,
 //! each in one of the named tasks' worlds chosen at random (see
@@ -43,6 +48,8 @@
 //! the end).
 
 use anyhow::{anyhow, bail, Context, Result};
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::{ArgAction, Args, Parser, Subcommand};
 use pro_dueling::model::{self, ModelSearchPath, Pose2, TaskSpec};
 use pro_dueling::report::{self, PathRecord, RunDir};
 use pro_dueling::rl::sim_env::{SimEnv, SimEnvConfig};
@@ -51,7 +58,6 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use pro_dueling::nav::{load_policy, NavOutcome, NavStep, Navigator, NavigatorConfig};
 use pro_dueling::sim::{SimConfig, Simulator};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -66,30 +72,154 @@ fn root() -> &'static Path {
     ROOT.get().expect("main sets the package root before anything else")
 }
 
-/// `--key value` pairs after the subcommand.
-fn options(args: &[String]) -> Result<HashMap<String, String>> {
-    let mut map = HashMap::new();
-    let mut it = args.iter();
-    while let Some(k) = it.next() {
-        let key = k.strip_prefix("--").ok_or_else(|| anyhow!("expected --option, got {k:?}"))?;
-        let value = it.next().ok_or_else(|| anyhow!("--{key} needs a value"))?;
-        map.insert(key.to_string(), value.clone());
-    }
-    Ok(map)
+#[derive(Parser, Debug)]
+#[command(name = "pd_train_sim", about = "Training and driving in the in-process simulator, without ROS")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
 }
 
-fn parse<T: std::str::FromStr>(o: &HashMap<String, String>, key: &str, default: T) -> Result<T>
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Train on a task (or on random tasks) and write a run directory
+    Train(TrainArgs),
+    /// Drive a model through a task; print the result as navigate_node's JSON
+    Drive(DriveArgs),
+    /// Drive a model through the validation tasks of a seed; one letter per task
+    Validate(ValidateArgs),
+}
+
+#[derive(Args, Debug)]
+struct TrainArgs {
+    /// Run directory to write (config.yaml, episodes.csv, model.safetensors, ...)
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Task of the tasks file: its world, start, goal and episodes
+    #[arg(long, value_name = "NAME", default_value = "mixed1")]
+    task: String,
+    /// Tasks file [default: config/tasks.yaml of the package]
+    #[arg(long, value_name = "FILE")]
+    tasks: Option<PathBuf>,
+    /// Episodes to train [default: the task's episodes]
+    #[arg(long, value_name = "N")]
+    episodes: Option<u32>,
+    /// The learner's seed [default: agent.seed of the config]
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// The simulator's seed (laser noise, moving obstacles) [default: --seed]
+    #[arg(long, value_name = "S")]
+    sim_seed: Option<u64>,
+    /// Learning algorithm [default: agent.algorithm of the config]
+    #[arg(long, value_name = "NAME", value_parser = one_of::<Algorithm>(Algorithm::ALL.map(Algorithm::as_str)))]
+    algorithm: Option<Algorithm>,
+    /// Reward function [default: reward.kind of the config]
+    #[arg(long, value_name = "NAME", value_parser = one_of::<RewardKind>(RewardKind::ALL.map(RewardKind::as_str)))]
+    reward: Option<RewardKind>,
+    /// Learner configuration [default: config/agent.yaml of the package]
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Start again in a DIR that holds a run or other files (`--overwrite` or `--overwrite true`)
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_value_t = false, default_missing_value = "true", action = ArgAction::Set)]
+    overwrite: bool,
+    /// Train on random starts and goals in these tasks' (or worlds/) maps, e.g. discrete,u_shape,mixed1,mixed2,empty [default: the task only]
+    #[arg(long, value_name = "NAME,NAME...", value_delimiter = ',')]
+    random_tasks: Option<Vec<String>>,
+    /// With --random-tasks: every N episodes, keep the network that reaches the most validation goals (0: never)
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    validate_every: u32,
+    /// Random tasks in the validation set
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    validate_tasks: usize,
+}
+
+#[derive(Args, Debug)]
+struct DriveArgs {
+    /// Model file, or a run directory (its model.safetensors)
+    #[arg(long, value_name = "FILE_OR_RUN_DIR")]
+    model: String,
+    /// Task of the tasks file: its world, start, goal and obstacles
+    #[arg(long, value_name = "NAME", default_value = "corridor")]
+    task: String,
+    /// Tasks file [default: config/tasks.yaml of the package]
+    #[arg(long, value_name = "FILE")]
+    tasks: Option<PathBuf>,
+    /// World file, or a name in worlds/ [default: the task's world]
+    #[arg(long, value_name = "NAME")]
+    world: Option<String>,
+    /// Start pose, m and rad [default: the task's start]
+    #[arg(long, value_name = "X,Y,YAW", allow_hyphen_values = true, value_parser = pose)]
+    start: Option<Pose2>,
+    /// Goal, m [default: the task's goal]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = point)]
+    goal: Option<[f64; 2]>,
+    /// Add the task's standing obstacles after N steps
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    spawn_after: u32,
+    /// Give up (timeout) after N steps
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    max_steps: u32,
+    /// The simulator's seed (laser noise, moving obstacles)
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    seed: u64,
+    /// Write the path as CSV to FILE [default: not written]
+    #[arg(long, value_name = "FILE")]
+    path_csv: Option<PathBuf>,
+    /// Draw the path and the moving obstacles' tracks over the task's map [default: not drawn]
+    #[arg(long, value_name = "FILE.png")]
+    figure: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct ValidateArgs {
+    /// Model file, or a run directory (its model.safetensors)
+    #[arg(long, value_name = "FILE_OR_RUN_DIR")]
+    model: String,
+    /// Tasks or worlds to draw the validation tasks in, as train --random-tasks
+    #[arg(long, value_name = "NAME,NAME...", value_delimiter = ',', required = true)]
+    random_tasks: Vec<String>,
+    /// The seed whose validation tasks to drive (train's --seed)
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+    /// Validation tasks to drive
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    validate_tasks: usize,
+    /// Give up (timeout) after N steps
+    #[arg(long, value_name = "N", default_value_t = 400)]
+    max_steps: u32,
+}
+
+/// A value parser for one of `names`, parsed with `T::from_str` (so
+/// `--help` lists the names).
+fn one_of<T>(names: impl IntoIterator<Item = &'static str>) -> impl TypedValueParser<Value = T>
 where
-    T::Err: std::fmt::Display,
+    T: std::str::FromStr<Err = String> + Clone + Send + Sync + 'static,
 {
-    match o.get(key) {
-        None => Ok(default),
-        Some(v) => v.parse().map_err(|e| anyhow!("--{key} {v:?}: {e}")),
+    PossibleValuesParser::new(names).try_map(|s| s.parse::<T>())
+}
+
+/// Comma-separated numbers, spaces allowed around each.
+fn numbers(text: &str) -> Result<Vec<f64>, String> {
+    text.split(',').map(|s| s.trim().parse::<f64>().map_err(|e| format!("{s:?}: {e}"))).collect()
+}
+
+/// `X,Y,YAW`.
+fn pose(text: &str) -> Result<Pose2, String> {
+    match numbers(text)?[..] {
+        [x, y, yaw] => Ok(Pose2::new(x, y, yaw)),
+        _ => Err("needs three numbers, X,Y,YAW".into()),
     }
 }
 
-fn task(name: &str, file: Option<&String>) -> Result<TaskSpec> {
-    let path = file.map_or_else(|| root().join("config/tasks.yaml"), PathBuf::from);
+/// `X,Y`.
+fn point(text: &str) -> Result<[f64; 2], String> {
+    match numbers(text)?[..] {
+        [x, y] => Ok([x, y]),
+        _ => Err("needs two numbers, X,Y".into()),
+    }
+}
+
+fn task(name: &str, file: Option<&Path>) -> Result<TaskSpec> {
+    let path = file.map_or_else(|| root().join("config/tasks.yaml"), Path::to_path_buf);
     let tasks = model::load_tasks(&path)?;
     model::find_task(&tasks, name)
         .cloned()
@@ -283,36 +413,35 @@ fn arena(name: &str, seed: u64) -> Result<Arena> {
     Ok(Arena { name: name.to_string(), env, bounds: b })
 }
 
-fn train(o: &HashMap<String, String>) -> Result<()> {
-    let out = PathBuf::from(o.get("out").ok_or_else(|| anyhow!("train needs --out DIR"))?);
-    let spec = task(o.get("task").map_or("mixed1", String::as_str), o.get("tasks"))?;
-    let config_path = o.get("config").map_or_else(|| root().join("config/agent.yaml"), PathBuf::from);
+fn train(a: &TrainArgs) -> Result<()> {
+    let out = &a.out;
+    let spec = task(&a.task, a.tasks.as_deref())?;
+    let config_path = a.config.clone().unwrap_or_else(|| root().join("config/agent.yaml"));
     let mut cfg = RlConfig::load(&config_path)?;
-    let seed: u64 = parse(o, "seed", cfg.agent.seed)?;
+    let seed = a.seed.unwrap_or(cfg.agent.seed);
     cfg.agent.seed = seed;
     // The simulator's seed (laser noise) is the learner's unless given, as
     // train.launch does with its one `seed` argument.
-    let sim_seed: u64 = parse(o, "sim-seed", seed)?;
-    if let Some(a) = o.get("algorithm") {
-        cfg.agent.algorithm = a.parse::<Algorithm>().map_err(|e| anyhow!("--algorithm: {e}"))?;
+    let sim_seed = a.sim_seed.unwrap_or(seed);
+    if let Some(algorithm) = a.algorithm {
+        cfg.agent.algorithm = algorithm;
     }
-    if let Some(r) = o.get("reward") {
-        cfg.reward.kind = Some(r.parse::<RewardKind>().map_err(|e| anyhow!("--reward: {e}"))?);
+    if let Some(kind) = a.reward {
+        cfg.reward.kind = Some(kind);
     }
-    if o.contains_key("random-tasks") {
+    if a.random_tasks.is_some() {
         // Greedy runs of the fixed task mean nothing on random tasks;
         // --validate-every does the model selection there.
         cfg.trainer.eval_every = 0;
     }
     let cfg = cfg.resolved();
-    let episodes: u32 = parse(o, "episodes", spec.episodes.max(1))?;
+    let episodes = a.episodes.unwrap_or(spec.episodes.max(1));
     let t = Task { start: spec.start_pose(), goal: spec.goal, max_steps: cfg.trainer.max_steps };
-    let validate_every: u32 = parse(o, "validate-every", 0)?;
-    let validate_tasks: usize = parse(o, "validate-tasks", 30)?;
+    let (validate_every, validate_tasks) = (a.validate_every, a.validate_tasks);
     let arenas = |seed: u64| -> Result<Option<Vec<Arena>>> {
-        match o.get("random-tasks") {
+        match &a.random_tasks {
             None => Ok(None),
-            Some(list) => list.split(',').map(|n| arena(n.trim(), seed)).collect::<Result<Vec<_>>>().map(Some),
+            Some(list) => list.iter().map(|n| arena(n.trim(), seed)).collect::<Result<Vec<_>>>().map(Some),
         }
     };
     let mut env: Box<dyn RobotEnv> = match arenas(seed)? {
@@ -336,7 +465,7 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     };
     let mut trainer = Trainer::new(cfg.clone(), t)?;
     if cfg.reward.shaping != pro_dueling::rl::Shaping::None {
-        if o.contains_key("random-tasks") {
+        if a.random_tasks.is_some() {
             bail!("reward.shaping needs one task's map; it does not work with --random-tasks");
         }
         let search = ModelSearchPath::from_env(root());
@@ -344,8 +473,7 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
         let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
         trainer.set_shaping_field(pro_dueling::rl::shaping_field(&cfg, &world, spec.goal, robot.footprint_radius()));
     }
-    let overwrite: bool = parse(o, "overwrite", false)?;
-    let mut run = RunDir::create_with(&out, &cfg, overwrite)?;
+    let mut run = RunDir::create_with(out, &cfg, a.overwrite)?;
     let t0 = std::time::Instant::now();
     let mut steps = 0u64;
     let mut evals = Vec::new();
@@ -422,7 +550,7 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     }
     // The greedy path on the named task (not a random one): in the training
     // simulator, as train_node does, so both give the same path.
-    let eval = if o.contains_key("random-tasks") {
+    let eval = if a.random_tasks.is_some() {
         trainer.evaluate(&mut task_env(&spec, sim_seed)?)?
     } else {
         trainer.evaluate_best(&mut *env)?
@@ -434,8 +562,8 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     let world = model::load_world(&spec.world_path(root()), &search)?;
     let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
     run.write_world(&report::WorldMap2d::from_task(&world, &spec, robot.footprint_radius(), cfg.reward.goal_distance))?;
-    let (loaded, _) = report::finish_run(&out, &report::ReportOptions::default())?;
-    println!("{}", loaded.summary.brief(&out));
+    let (loaded, _) = report::finish_run(out, &report::ReportOptions::default())?;
+    println!("{}", loaded.summary.brief(out));
     let goals = trainer.records().iter().rev().take(50).filter(|r| r.outcome == pro_dueling::rl::Outcome::Goal).count();
     println!(
         "trained {} on {} for {episodes} episodes (seed {seed}) in {wall:.1} s, {:.0} env steps/s; \
@@ -450,41 +578,22 @@ fn train(o: &HashMap<String, String>) -> Result<()> {
     Ok(())
 }
 
-fn numbers(text: &str, what: &str) -> Result<Vec<f64>> {
-    text.split(',').map(|s| s.trim().parse::<f64>()).collect::<Result<_, _>>().with_context(|| format!("--{what} {text:?}"))
-}
-
 /// SimEnv reports contacts; navigate_node cannot see them, so neither does
 /// this check.
 fn without_contacts(obs: Observation) -> Observation {
     Observation { collided: false, ..obs }
 }
 
-fn drive(o: &HashMap<String, String>) -> Result<()> {
-    let model = o.get("model").ok_or_else(|| anyhow!("drive needs --model FILE_OR_RUN_DIR"))?;
-    let spec = task(o.get("task").map_or("corridor", String::as_str), o.get("tasks"))?;
-    let goal = match o.get("goal") {
-        None => spec.goal,
-        Some(g) => match numbers(g, "goal")?[..] {
-            [x, y] => [x, y],
-            _ => bail!("--goal X,Y needs two numbers, got {g:?}"),
-        },
-    };
-    let start = match o.get("start") {
-        None => spec.start_pose(),
-        Some(s) => match numbers(s, "start")?[..] {
-            [x, y, yaw] => Pose2::new(x, y, yaw),
-            _ => bail!("--start X,Y,YAW needs three numbers, got {s:?}"),
-        },
-    };
-    let world = match o.get("world") {
+fn drive(a: &DriveArgs) -> Result<()> {
+    let spec = task(&a.task, a.tasks.as_deref())?;
+    let goal = a.goal.unwrap_or(spec.goal);
+    let start = a.start.unwrap_or_else(|| spec.start_pose());
+    let world = match &a.world {
         None => spec.world_path(root()),
         Some(w) => model::resolve_world(w, root()),
     };
-    let spawn_after: u32 = parse(o, "spawn-after", 10)?;
-    let max_steps: u32 = parse(o, "max-steps", 1000)?;
-    let seed: u64 = parse(o, "seed", 0)?;
-    let (policy, path) = load_policy(model, root())?;
+    let (spawn_after, max_steps, seed) = (a.spawn_after, a.max_steps, a.seed);
+    let (policy, path) = load_policy(&a.model, root())?;
     let tolerance = policy.config().reward.goal_distance;
     let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps });
     // Moving obstacles are part of the world from the start (sim_node's
@@ -523,10 +632,10 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
         poses: result.path.iter().map(|(p, _)| *p).collect(),
         outcome: result.outcome.as_training_outcome().map(report::Outcome::from),
     };
-    if let Some(csv) = o.get("path-csv") {
-        std::fs::write(csv, record.to_csv()).with_context(|| format!("writing {csv}"))?;
+    if let Some(csv) = &a.path_csv {
+        std::fs::write(csv, record.to_csv()).with_context(|| format!("writing {}", csv.display()))?;
     }
-    if let Some(png) = o.get("figure") {
+    if let Some(png) = &a.figure {
         let search = ModelSearchPath::from_env(root());
         let world_model = model::load_world(&world, &search)?;
         let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
@@ -551,8 +660,8 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
             }
         }
         let title = format!("{} (seed {seed}): robot path, moving obstacles' tracks", spec.name);
-        report::plot::plot_paths(Path::new(png), &map, &paths, None, &title, report::plot::PlotSize::default())?;
-        eprintln!("figure: {png}");
+        report::plot::plot_paths(png, &map, &paths, None, &title, report::plot::PlotSize::default())?;
+        eprintln!("figure: {}", png.display());
     }
     eprintln!("model {} in {} (task {}, its obstacles after {spawn_after} steps)", path.display(), world.display(), spec.name);
     println!("{}", serde_json::to_string_pretty(&result)?);
@@ -561,16 +670,12 @@ fn drive(o: &HashMap<String, String>) -> Result<()> {
 
 /// Drives the model greedily through the validation tasks of `--seed`
 /// (what `train --validate-every` scores) and prints one letter per task.
-fn validate(o: &HashMap<String, String>) -> Result<()> {
-    let model = o.get("model").ok_or_else(|| anyhow!("validate needs --model FILE_OR_RUN_DIR"))?;
-    let list = o.get("random-tasks").ok_or_else(|| anyhow!("validate needs --random-tasks"))?;
-    let seed: u64 = parse(o, "seed", 1)?;
-    let n: usize = parse(o, "validate-tasks", 30)?;
-    let max_steps: u32 = parse(o, "max-steps", 400)?;
-    let arenas = list.split(',').map(|a| arena(a.trim(), seed ^ VALIDATION_SEED)).collect::<Result<Vec<_>>>()?;
+fn validate(a: &ValidateArgs) -> Result<()> {
+    let (seed, n, max_steps) = (a.seed, a.validate_tasks, a.max_steps);
+    let arenas = a.random_tasks.iter().map(|t| arena(t.trim(), seed ^ VALIDATION_SEED)).collect::<Result<Vec<_>>>()?;
     let mut env = RandomTasks::new(arenas, seed ^ VALIDATION_SEED);
     env.freeze(n)?;
-    let (policy, _) = load_policy(model, root())?;
+    let (policy, _) = load_policy(&a.model, root())?;
     let tolerance = policy.config().reward.goal_distance;
     let mut nav = Navigator::new(policy, NavigatorConfig { goal_tolerance: tolerance, max_steps });
     let (mut letters, mut goals) = (String::new(), 0);
@@ -593,7 +698,7 @@ fn validate(o: &HashMap<String, String>) -> Result<()> {
 
 fn main() {
     pro_dueling::cli_log::init("pd_train_sim");
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cli = Cli::parse();
     match model::package_root() {
         Ok(dir) => {
             ROOT.set(dir).expect("set once");
@@ -603,14 +708,120 @@ fn main() {
             std::process::exit(1);
         }
     }
-    let result = match args.first().map(String::as_str) {
-        Some("train") => options(&args[1..]).and_then(|o| train(&o)),
-        Some("drive") => options(&args[1..]).and_then(|o| drive(&o)),
-        Some("validate") => options(&args[1..]).and_then(|o| validate(&o)),
-        _ => Err(anyhow!("usage: pd_train_sim train --out DIR [...] | drive --model PATH [...] (see the source header)")),
+    let result = match &cli.command {
+        Command::Train(a) => train(a),
+        Command::Drive(a) => drive(a),
+        Command::Validate(a) => validate(a),
     };
     if let Err(e) = result {
         eprintln!("pd_train_sim: {e:#}");
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    fn parse(args: &[&str]) -> Result<Command, clap::Error> {
+        Cli::try_parse_from(std::iter::once("pd_train_sim").chain(args.iter().copied())).map(|c| c.command)
+    }
+
+    fn train_args(args: &[&str]) -> TrainArgs {
+        let all: Vec<&str> = ["train", "--out", "DIR"].iter().chain(args).copied().collect();
+        match parse(&all) {
+            Ok(Command::Train(a)) => a,
+            other => panic!("{all:?}: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_command_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn usage_block_and_help_agree() {
+        pro_dueling::cli_doc::check(&Cli::command(), include_str!("train_sim.rs"));
+    }
+
+    #[test]
+    fn misspelled_and_unknown_options_are_errors() {
+        for args in [
+            &["train", "--out", "DIR", "--episode", "5"][..],
+            &["drive", "--model", "M", "--path_csv", "p.csv"],
+            &["validate", "--model", "M", "--random-tasks", "empty", "--validate-every", "5"],
+            &["train", "--out", "DIR", "extra"],
+            &["navigate", "--model", "M"],
+        ] {
+            let e = parse(args).expect_err(&format!("{args:?} parsed"));
+            assert!(matches!(e.kind(), clap::error::ErrorKind::UnknownArgument | clap::error::ErrorKind::InvalidSubcommand), "{args:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn required_options_and_bad_values_are_errors() {
+        for args in [
+            &["train"][..],
+            &["drive"],
+            &["validate", "--model", "M"],
+            &["train", "--out", "DIR", "--episodes", "many"],
+            &["train", "--out", "DIR", "--algorithm", "ppo"],
+            &["train", "--out", "DIR", "--overwrite", "yes"],
+            &["drive", "--model", "M", "--start", "1,2"],
+            &["drive", "--model", "M", "--goal", "1,x"],
+        ] {
+            assert!(parse(args).is_err(), "{args:?} parsed");
+        }
+    }
+
+    #[test]
+    fn train_defaults_are_those_of_the_config_and_task() {
+        let a = train_args(&[]);
+        assert_eq!(a.out, PathBuf::from("DIR"));
+        assert_eq!(a.task, "mixed1");
+        assert!(a.tasks.is_none() && a.config.is_none() && a.episodes.is_none());
+        assert!(a.seed.is_none() && a.sim_seed.is_none() && a.algorithm.is_none() && a.reward.is_none());
+        assert!(!a.overwrite && a.random_tasks.is_none());
+        assert_eq!((a.validate_every, a.validate_tasks), (0, 30));
+    }
+
+    #[test]
+    fn train_options_parse_as_scripts_give_them() {
+        // scripts/experiment.sh, models/trained/*/PROVENANCE.md.
+        let a = train_args(&[
+            "--task", "u_shape", "--algorithm", "dqn", "--seed", "3", "--sim-seed", "4", "--episodes", "800",
+            "--reward", "sparse", "--random-tasks", "discrete, u_shape,empty", "--validate-every", "50",
+            "--validate-tasks", "60",
+        ]);
+        assert_eq!((a.task.as_str(), a.algorithm, a.reward), ("u_shape", Some(Algorithm::Dqn), Some(RewardKind::Sparse)));
+        assert_eq!((a.seed, a.sim_seed, a.episodes), (Some(3), Some(4), Some(800)));
+        assert_eq!(a.random_tasks.as_deref(), Some(&["discrete".to_string(), " u_shape".into(), "empty".into()][..]));
+        assert_eq!((a.validate_every, a.validate_tasks), (50, 60));
+        assert!(train_args(&["--overwrite", "true"]).overwrite);
+        assert!(!train_args(&["--overwrite", "false"]).overwrite);
+        assert!(train_args(&["--overwrite", "--seed", "2"]).overwrite);
+        assert!(train_args(&["--seed", "2", "--overwrite"]).overwrite);
+    }
+
+    #[test]
+    fn drive_takes_comma_lists_with_negative_numbers() {
+        let Ok(Command::Drive(a)) = parse(&["drive", "--model", "runs/r", "--start", "-2.5,-2.5, 0.785", "--goal", "-1,2"]) else {
+            panic!("drive did not parse");
+        };
+        assert_eq!(a.start, Some(Pose2::new(-2.5, -2.5, 0.785)));
+        assert_eq!(a.goal, Some([-1.0, 2.0]));
+        assert_eq!((a.task.as_str(), a.spawn_after, a.max_steps, a.seed), ("corridor", 10, 1000, 0));
+        assert!(a.world.is_none() && a.path_csv.is_none() && a.figure.is_none());
+    }
+
+    #[test]
+    fn validate_defaults() {
+        let Ok(Command::Validate(a)) = parse(&["validate", "--model", "M", "--random-tasks", "mixed1,empty"]) else {
+            panic!("validate did not parse");
+        };
+        assert_eq!(a.random_tasks, ["mixed1", "empty"]);
+        assert_eq!((a.seed, a.validate_tasks, a.max_steps), (1, 30, 400));
     }
 }
