@@ -4,114 +4,161 @@
 //! pd_report summary RUN_DIR...              (re)write RUN/summary.json
 //! pd_report brief RUN_DIR...                the end-of-training lines of each run
 //! pd_report plot RUN_DIR...                 summary + RUN/plots/*.png per run
-//! pd_report compare --out DIR RUN_DIR...    figures across runs (per world:
+//! pd_report compare --out DIR [--wait] RUN_DIR...
+//!                                           figures across runs (per world:
 //!                                           reward, success, paths; steps.png)
 //!                                           and DIR/table.md
-//! pd_report table [--out FILE] RUN_DIR...   Markdown tables (stdout or FILE)
+//! pd_report table [--out FILE] [--wait] RUN_DIR...
+//!                                           Markdown tables (stdout or FILE)
 //! pd_report ablation [--out FILE] LABEL=EXPERIMENT_DIR...
 //!                                           one row per variant (an
 //!                                           experiment.sh --out folder), one
 //!                                           column per world
-//! pd_report bound WORLD_2D_JSON|TASK...      shortest-path lower bound, of a
+//! pd_report bound [TASK OPTIONS] WORLD_2D_JSON|TASK...
+//!                                           shortest-path lower bound, of a
 //!                                           world_2d.json or of a task of
 //!                                           config/tasks.yaml
-//! pd_report world --out DIR TASK...         write DIR/TASK.world_2d.json and
+//! pd_report world --out DIR [TASK OPTIONS] TASK...
+//!                                           write DIR/TASK.world_2d.json and
 //!                                           DIR/TASK.png (map, bound path)
-//! common option: --options FILE.yaml        report::ReportOptions
-//! --wait (compare, table): first wait until every RUN_DIR has a
-//!   summary.json written after pd_report started (the runs of
-//!   compare.launch train meanwhile), saying every 30 s what it waits for
-//! Arguments roslaunch appends (`__name:=...`, `__log:=...`) are ignored, so
-//! the tool also runs as a node of a launch file.
-//! task options: --package DIR (default .), --robot-radius M (default: the
-//!   footprint radius of urdf/pro_dueling_burger.urdf), --goal-tolerance M
-//!   (default: reward.goal_distance of config/agent.yaml)
+//! common options: --options FILE.yaml (report::ReportOptions),
+//!   --package DIR (default .: the package whose tasks bound and world read)
+//! --wait: first wait until every RUN_DIR has a summary.json written after
+//!   pd_report started (the runs of compare.launch train meanwhile), saying
+//!   every 30 s what it waits for
+//! task options: --robot-radius M (default: the footprint radius of
+//!   urdf/pro_dueling_burger.urdf), --goal-tolerance M (default:
+//!   reward.goal_distance of config/agent.yaml)
 //! ```
+//!
+//! `pd_report --help` and `pd_report COMMAND --help` list the same. Arguments
+//! roslaunch appends (`__name:=...`, `__log:=...`) are ignored, so the tool
+//! also runs as a node of a launch file.
 
 use anyhow::{bail, Context, Result};
 use pro_dueling::report::{
     self, finish_run, markdown_tables, shortest_path, steps_table, write_figures, LoadedRun,
     PlannerOptions, ReportOptions, WorldMap2d,
 };
+use clap::{Args, Parser, Subcommand};
 use pro_dueling::{model, rl};
-use std::path::PathBuf;
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
 
-const USAGE: &str =
-    "usage: pd_report summary|brief|plot|compare|table|bound [--options FILE.yaml] [--out PATH] ARGS...
-  summary RUN_DIR...             (re)write RUN/summary.json
-  brief RUN_DIR...               success, convergence, the kept network's path, where the files are
-  plot RUN_DIR...                summary.json and RUN/plots/*.png for each run
-  compare --out DIR RUN_DIR...   comparison figures and DIR/table.md across runs
-  table [--out FILE] RUN_DIR...  Markdown tables across runs
-  ablation [--out FILE] LABEL=EXPERIMENT_DIR...  success per variant (row) and world (column)
-  bound WORLD_2D_JSON|TASK...    shortest collision-free path (lower bound)
-  world --out DIR TASK...        write DIR/TASK.world_2d.json and DIR/TASK.png
-  --wait (compare, table)        first wait for a new summary.json in every RUN_DIR
-  task options: --package DIR  --robot-radius M  --goal-tolerance M";
-
-struct Args {
-    command: String,
-    options: ReportOptions,
-    out: Option<PathBuf>,
-    paths: Vec<PathBuf>,
+#[derive(Parser, Debug)]
+#[command(name = "pd_report", about = "Summaries, figures and tables from run directories")]
+struct Cli {
+    /// report::ReportOptions as YAML [default: built-in defaults]
+    #[arg(long, global = true, value_name = "FILE.yaml")]
+    options: Option<PathBuf>,
+    /// Package folder whose config/tasks.yaml, URDF and config/agent.yaml give the tasks (bound, world)
+    #[arg(long, global = true, value_name = "DIR", default_value = ".")]
     package: PathBuf,
-    robot_radius: Option<f64>,
-    goal_tolerance: Option<f64>,
+    #[command(subcommand)]
+    command: Report,
+}
+
+#[derive(Subcommand, Debug)]
+enum Report {
+    /// (Re)write RUN/summary.json
+    Summary(Runs),
+    /// Success, convergence, the kept network's path, where the files are
+    Brief(Runs),
+    /// summary.json and RUN/plots/*.png for each run
+    Plot(Runs),
+    /// Comparison figures and DIR/table.md across runs
+    Compare {
+        /// Folder for the figures and table.md
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        #[command(flatten)]
+        wait: Wait,
+        #[command(flatten)]
+        runs: Runs,
+    },
+    /// Markdown tables across runs
+    Table {
+        /// File for the tables [default: stdout]
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        wait: Wait,
+        #[command(flatten)]
+        runs: Runs,
+    },
+    /// Success per variant (row) and world (column)
+    Ablation {
+        /// File for the table [default: stdout]
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// A label and an experiment.sh --out folder (DIR/WORLD/RUN/summary.json)
+        #[arg(value_name = "LABEL=EXPERIMENT_DIR", required = true, value_parser = label_and_dir)]
+        variants: Vec<(String, PathBuf)>,
+    },
+    /// Shortest collision-free path (lower bound) of world maps or tasks
+    Bound {
+        #[command(flatten)]
+        task: TaskOptions,
+        /// A world_2d.json file, or else a task of PACKAGE/config/tasks.yaml
+        #[arg(value_name = "WORLD_2D_JSON|TASK", required = true)]
+        maps: Vec<PathBuf>,
+    },
+    /// Write DIR/TASK.world_2d.json and DIR/TASK.png (map, bound path)
+    World {
+        /// Folder for the files
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        #[command(flatten)]
+        task: TaskOptions,
+        /// Tasks of PACKAGE/config/tasks.yaml
+        #[arg(value_name = "TASK", required = true)]
+        tasks: Vec<String>,
+    },
+}
+
+#[derive(Args, Debug)]
+struct Runs {
+    /// Run directories
+    #[arg(value_name = "RUN_DIR", required = true)]
+    runs: Vec<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct Wait {
+    /// First wait until every RUN_DIR has a summary.json written after pd_report started (their training runs meanwhile)
+    #[arg(long)]
     wait: bool,
 }
 
-fn parse() -> Result<Args> {
-    // roslaunch appends __name:=NAME and __log:=FILE to a node's arguments.
-    let mut it = std::env::args().skip(1).filter(|a| !(a.starts_with("__") && a.contains(":=")));
-    let command = match it.next() {
-        Some(c) if c == "-h" || c == "--help" => {
-            println!("{USAGE}");
-            std::process::exit(0);
-        }
-        Some(c) => c,
-        None => bail!("{USAGE}"),
-    };
-    let mut options = ReportOptions::default();
-    let mut out = None;
-    let mut paths = Vec::new();
-    let mut package = PathBuf::from(".");
-    let mut robot_radius = None;
-    let mut goal_tolerance = None;
-    let mut wait = false;
-    let number = |flag: &str, v: Option<String>| -> Result<f64> {
-        let v = v.with_context(|| format!("{flag} needs a number"))?;
-        v.parse::<f64>()
-            .with_context(|| format!("{flag}: '{v}' is not a number"))
-    };
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--options" => {
-                let f = it.next().context("--options needs a file")?;
-                let text = std::fs::read_to_string(&f).with_context(|| format!("reading {f}"))?;
-                options = serde_yaml_ng::from_str(&text).with_context(|| format!("parsing {f}"))?;
-            }
-            "--out" => out = Some(PathBuf::from(it.next().context("--out needs a path")?)),
-            "--package" => package = PathBuf::from(it.next().context("--package needs a folder")?),
-            "--robot-radius" => robot_radius = Some(number("--robot-radius", it.next())?),
-            "--goal-tolerance" => goal_tolerance = Some(number("--goal-tolerance", it.next())?),
-            "--wait" => wait = true,
-            s if s.starts_with("--") => bail!("unknown option {s}\n{USAGE}"),
-            _ => paths.push(PathBuf::from(a)),
-        }
+#[derive(Args, Debug)]
+struct TaskOptions {
+    /// Robot radius, m [default: the footprint radius of PACKAGE/urdf/pro_dueling_burger.urdf]
+    #[arg(long, value_name = "M")]
+    robot_radius: Option<f64>,
+    /// Goal tolerance, m [default: reward.goal_distance of PACKAGE/config/agent.yaml]
+    #[arg(long, value_name = "M")]
+    goal_tolerance: Option<f64>,
+}
+
+/// `LABEL=DIR`.
+fn label_and_dir(text: &str) -> Result<(String, PathBuf), String> {
+    match text.split_once('=') {
+        Some((label, dir)) => Ok((label.to_string(), PathBuf::from(dir))),
+        None => Err("expected LABEL=EXPERIMENT_DIR".into()),
     }
-    if paths.is_empty() {
-        bail!("{command}: no input given\n{USAGE}");
-    }
-    Ok(Args {
-        command,
-        options,
-        out,
-        paths,
-        package,
-        robot_radius,
-        goal_tolerance,
-        wait,
-    })
+}
+
+/// The command line without what roslaunch appends to a node's arguments
+/// (`__name:=NAME`, `__log:=FILE`).
+fn without_ros_arguments(args: impl IntoIterator<Item = OsString>) -> impl Iterator<Item = OsString> {
+    args.into_iter().filter(|a| !a.to_str().is_some_and(|a| a.starts_with("__") && a.contains(":=")))
+}
+
+/// The report options of `--options`, or the defaults.
+fn report_options(file: Option<&Path>) -> Result<ReportOptions> {
+    let Some(f) = file else { return Ok(ReportOptions::default()) };
+    let text = std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
+    serde_yaml_ng::from_str(&text).with_context(|| format!("parsing {}", f.display()))
 }
 
 /// Waits until every run directory has a `summary.json` written at or after
@@ -159,8 +206,7 @@ fn wait_for_runs(paths: &[PathBuf], since: std::time::SystemTime) -> Result<()> 
 
 /// The map of a task of `PACKAGE/config/tasks.yaml`, with the robot's
 /// footprint radius and the reward's goal distance unless overridden.
-fn task_map(args: &Args, name: &str) -> Result<WorldMap2d> {
-    let pkg = &args.package;
+fn task_map(pkg: &Path, opts: &TaskOptions, name: &str) -> Result<WorldMap2d> {
     let tasks_file = pkg.join("config/tasks.yaml");
     let tasks = model::load_tasks(&tasks_file)?;
     let task = model::find_task(&tasks, name).with_context(|| {
@@ -175,11 +221,11 @@ fn task_map(args: &Args, name: &str) -> Result<WorldMap2d> {
         &task.world_path(pkg),
         &model::ModelSearchPath::from_env(pkg),
     )?;
-    let robot_radius = match args.robot_radius {
+    let robot_radius = match opts.robot_radius {
         Some(r) => r,
         None => model::load_robot(&pkg.join("urdf/pro_dueling_burger.urdf"))?.footprint_radius(),
     };
-    let goal_tolerance = match args.goal_tolerance {
+    let goal_tolerance = match opts.goal_tolerance {
         Some(g) => g,
         None => {
             rl::RlConfig::load(&pkg.join("config/agent.yaml"))?
@@ -196,23 +242,44 @@ fn task_map(args: &Args, name: &str) -> Result<WorldMap2d> {
 }
 
 /// A `world_2d.json` file, or else a task name.
-fn map_arg(args: &Args, p: &std::path::Path) -> Result<WorldMap2d> {
+fn map_arg(pkg: &Path, opts: &TaskOptions, p: &Path) -> Result<WorldMap2d> {
     if p.is_file() {
         let text =
             std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
         return serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()));
     }
-    task_map(args, &p.to_string_lossy())
+    task_map(pkg, opts, &p.to_string_lossy())
 }
 
-fn load_all(args: &Args) -> Result<Vec<LoadedRun>> {
-    args.paths
+fn load_all(runs: &Runs, options: &ReportOptions) -> Result<Vec<LoadedRun>> {
+    runs.runs
         .iter()
         .map(|p| {
-            LoadedRun::load(p, &args.options)
+            LoadedRun::load(p, options)
                 .with_context(|| format!("loading run {}", p.display()))
         })
         .collect()
+}
+
+/// The Markdown tables of `table` and `compare`'s table.md.
+fn tables(runs: &[LoadedRun]) -> String {
+    let summaries: Vec<_> = runs.iter().map(|r| r.summary.clone()).collect();
+    format!(
+        "{}\n### Greedy path steps per world\n\n{}",
+        markdown_tables(&summaries),
+        steps_table(&summaries)
+    )
+}
+
+/// Writes `text` to `file`, or prints it without one.
+fn write_or_print(file: Option<&Path>, text: &str) -> Result<()> {
+    match file {
+        Some(f) => std::fs::write(f, text).with_context(|| format!("writing {}", f.display())),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
 }
 
 fn one_line(r: &LoadedRun) -> String {
@@ -255,77 +322,56 @@ fn one_line(r: &LoadedRun) -> String {
 
 fn run() -> Result<()> {
     let started = std::time::SystemTime::now();
-    let args = parse()?;
-    if args.wait {
-        if !matches!(args.command.as_str(), "compare" | "table") {
-            bail!("--wait works with compare and table, not {}", args.command);
-        }
-        wait_for_runs(&args.paths, started)?;
-    }
-    match args.command.as_str() {
-        "summary" => {
-            for r in load_all(&args)? {
+    let cli = Cli::parse_from(without_ros_arguments(std::env::args_os()));
+    let options = report_options(cli.options.as_deref())?;
+    let pkg = cli.package.as_path();
+    match &cli.command {
+        Report::Summary(runs) => {
+            for r in load_all(runs, &options)? {
                 r.write_summary()?;
                 println!("{}", one_line(&r));
             }
         }
-        "brief" => {
-            for r in load_all(&args)? {
+        Report::Brief(runs) => {
+            for r in load_all(runs, &options)? {
                 println!("{}", r.summary.brief(&r.root));
             }
         }
-        "plot" => {
-            for p in &args.paths {
+        Report::Plot(runs) => {
+            for p in &runs.runs {
                 let (r, pngs) =
-                    finish_run(p, &args.options).with_context(|| format!("run {}", p.display()))?;
+                    finish_run(p, &options).with_context(|| format!("run {}", p.display()))?;
                 println!("{}", one_line(&r));
                 for f in pngs {
                     println!("  wrote {}", f.display());
                 }
             }
         }
-        "compare" => {
-            let out = args.out.clone().context("compare needs --out DIR")?;
-            let runs = load_all(&args)?;
+        Report::Compare { out, wait, runs } => {
+            if wait.wait {
+                wait_for_runs(&runs.runs, started)?;
+            }
+            let runs = load_all(runs, &options)?;
             let refs: Vec<&LoadedRun> = runs.iter().collect();
-            for f in write_figures(&refs, &out, &args.options, true)? {
+            for f in write_figures(&refs, out, &options, true)? {
                 println!("wrote {}", f.display());
             }
-            let summaries: Vec<_> = runs.iter().map(|r| r.summary.clone()).collect();
-            let table = format!(
-                "{}\n### Greedy path steps per world\n\n{}",
-                markdown_tables(&summaries),
-                steps_table(&summaries)
-            );
             let t = out.join("table.md");
-            std::fs::write(&t, table).with_context(|| format!("writing {}", t.display()))?;
+            std::fs::write(&t, tables(&runs)).with_context(|| format!("writing {}", t.display()))?;
             println!("wrote {}", t.display());
         }
-        "table" => {
-            let runs = load_all(&args)?;
-            let summaries: Vec<_> = runs.iter().map(|r| r.summary.clone()).collect();
-            let table = format!(
-                "{}\n### Greedy path steps per world\n\n{}",
-                markdown_tables(&summaries),
-                steps_table(&summaries)
-            );
-            match &args.out {
-                Some(f) => {
-                    std::fs::write(f, table).with_context(|| format!("writing {}", f.display()))?
-                }
-                None => print!("{table}"),
+        Report::Table { out, wait, runs } => {
+            if wait.wait {
+                wait_for_runs(&runs.runs, started)?;
             }
+            write_or_print(out.as_deref(), &tables(&load_all(runs, &options)?))?;
         }
-        "ablation" => {
+        Report::Ablation { out, variants } => {
             // LABEL=DIR, DIR an experiment.sh --out folder: DIR/WORLD/ALG_seedS/.
             let mut loaded = Vec::new();
-            for p in &args.paths {
-                let text = p.to_string_lossy();
-                let (label, dir) = text
-                    .split_once('=')
-                    .with_context(|| format!("ablation: expected LABEL=EXPERIMENT_DIR, got {text:?}"))?;
+            for (label, dir) in variants {
                 let mut runs = Vec::new();
-                for world in std::fs::read_dir(dir).with_context(|| format!("reading {dir}"))? {
+                for world in std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))? {
                     let world = world?.path();
                     if !world.is_dir() {
                         continue;
@@ -333,32 +379,28 @@ fn run() -> Result<()> {
                     for run in std::fs::read_dir(&world).with_context(|| format!("reading {}", world.display()))? {
                         let run = run?.path();
                         if run.join("summary.json").is_file() {
-                            runs.push(LoadedRun::load(&run, &args.options).with_context(|| format!("loading run {}", run.display()))?.summary);
+                            runs.push(LoadedRun::load(&run, &options).with_context(|| format!("loading run {}", run.display()))?.summary);
                         }
                     }
                 }
                 if runs.is_empty() {
-                    bail!("ablation: no finished run (DIR/WORLD/RUN/summary.json) under {dir}");
+                    bail!("ablation: no finished run (DIR/WORLD/RUN/summary.json) under {}", dir.display());
                 }
-                loaded.push((label.to_string(), runs));
+                loaded.push((label.clone(), runs));
             }
             let rows: Vec<report::AblationRow<'_>> = loaded
                 .iter()
                 .map(|(label, runs)| report::AblationRow { label: label.clone(), runs: runs.iter().collect() })
                 .collect();
-            let table = report::ablation_table(&rows);
-            match &args.out {
-                Some(f) => std::fs::write(f, table).with_context(|| format!("writing {}", f.display()))?,
-                None => print!("{table}"),
-            }
+            write_or_print(out.as_deref(), &report::ablation_table(&rows))?;
         }
-        "bound" => {
-            for p in &args.paths {
-                let w = map_arg(&args, p)?;
+        Report::Bound { task, maps } => {
+            for p in maps {
+                let w = map_arg(pkg, task, p)?;
                 let opts = PlannerOptions {
                     inflation_radius: w.robot_radius,
                     goal_tolerance: w.goal_tolerance,
-                    ..args.options.planner.clone()
+                    ..options.planner.clone()
                 };
                 let sp = shortest_path(&w.obstacles, [w.start.x, w.start.y], w.goal, &opts)
                     .with_context(|| format!("planning in {}", p.display()))?;
@@ -381,12 +423,10 @@ fn run() -> Result<()> {
                 println!("  waypoints: {}", pts.join(" "));
             }
         }
-        "world" => {
-            let out = args.out.clone().context("world needs --out DIR")?;
-            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-            for p in &args.paths {
-                let name = p.to_string_lossy();
-                let w = task_map(&args, &name)?;
+        Report::World { out, task, tasks } => {
+            std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+            for name in tasks {
+                let w = task_map(pkg, task, name)?;
                 let f = out.join(format!("{name}.world_2d.json"));
                 let text = serde_json::to_string_pretty(&w)?;
                 std::fs::write(&f, text).with_context(|| format!("writing {}", f.display()))?;
@@ -396,7 +436,7 @@ fn run() -> Result<()> {
                 let opts = PlannerOptions {
                     inflation_radius: w.robot_radius,
                     goal_tolerance: w.goal_tolerance,
-                    ..args.options.planner.clone()
+                    ..options.planner.clone()
                 };
                 let sp = shortest_path(&w.obstacles, [w.start.x, w.start.y], w.goal, &opts)
                     .with_context(|| format!("planning in task {name}"))?;
@@ -411,12 +451,11 @@ fn run() -> Result<()> {
                     &[],
                     Some((sp.drawable_path(), label)),
                     &format!("World {name}: obstacles and lower-bound path"),
-                    args.options.figures.size,
+                    options.figures.size,
                 )?;
                 println!("wrote {}", png.display());
             }
         }
-        other => bail!("unknown command '{other}'\n{USAGE}"),
     }
     Ok(())
 }
@@ -426,5 +465,75 @@ fn main() {
     if let Err(e) = run() {
         eprintln!("pd_report: {e:#}");
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
+        let all = std::iter::once("pd_report").chain(args.iter().copied()).map(OsString::from);
+        Cli::try_parse_from(without_ros_arguments(all))
+    }
+
+    #[test]
+    fn the_command_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn usage_block_and_help_agree() {
+        pro_dueling::cli_doc::check(&Cli::command(), include_str!("pd_report.rs"));
+    }
+
+    #[test]
+    fn compare_launch_arguments_parse() {
+        // launch/compare.launch, with what roslaunch appends.
+        let cli = parse(&[
+            "compare", "--wait", "--package", "/pkg", "--out", "/d/compare", "/d/pro_dueling_seed1", "/d/dqn_seed1",
+            "__name:=compare", "__log:=/tmp/compare.log",
+        ])
+        .expect("parses");
+        assert_eq!(cli.package, PathBuf::from("/pkg"));
+        let Report::Compare { out, wait, runs } = cli.command else { panic!("not compare") };
+        assert_eq!(out, PathBuf::from("/d/compare"));
+        assert!(wait.wait);
+        assert_eq!(runs.runs, [PathBuf::from("/d/pro_dueling_seed1"), PathBuf::from("/d/dqn_seed1")]);
+    }
+
+    #[test]
+    fn script_invocations_parse() {
+        // scripts/main.sh, scripts/experiment.sh, scripts/ablation.sh, README.
+        for args in [
+            &["brief", "runs/r"][..],
+            &["table", "--out", "results.md", "a", "b"],
+            &["ablation", "--out", "ablation.md", "base=/x/base", "eps=0.01=/x/eps"],
+            &["bound", "discrete", "u_shape"],
+            &["world", "--out", "maps", "--robot-radius", "0.2", "mixed1"],
+            &["summary", "--options", "o.yaml", "runs/r"],
+        ] {
+            parse(args).unwrap_or_else(|e| panic!("{args:?}: {e}"));
+        }
+        let Report::Ablation { variants, .. } = parse(&["ablation", "eps=0.01=/x"]).unwrap().command else { panic!() };
+        assert_eq!(variants, [("eps".to_string(), PathBuf::from("0.01=/x"))]);
+        assert_eq!(parse(&["bound", "t"]).unwrap().package, PathBuf::from("."));
+    }
+
+    #[test]
+    fn misplaced_unknown_and_missing_arguments_are_errors() {
+        for args in [
+            &["summary", "--wait", "r"][..],
+            &["brief", "--out", "f", "r"],
+            &["table", "--outt", "f", "r"],
+            &["plot"],
+            &["compare", "r"],
+            &["ablation", "no_label"],
+            &["bound", "--robot-radius", "wide", "t"],
+            &["report", "r"],
+        ] {
+            assert!(parse(args).is_err(), "{args:?} parsed");
+        }
     }
 }
