@@ -3,9 +3,11 @@
 //! state), and per SumTree sample + update of a batch; plus the number of
 //! heap allocations in each, counted by a wrapping global allocator.
 //!
-//! `cargo run --release --bin bench_rl [-- --quick]`. Single thread:
-//! matrixmultiply is built without its `threading` feature.
+//! `cargo run --release --bin bench_rl [-- --quick]` (`--quick`: a tenth of
+//! the repetitions). Single thread: matrixmultiply is built without its
+//! `threading` feature.
 
+use clap::Parser;
 use pro_dueling::rl::replay::{Batch, PrioritizedReplay, Transition};
 use pro_dueling::rl::{Agent, AgentConfig, Algorithm};
 use rand::{Rng, SeedableRng};
@@ -14,6 +16,14 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
+
+#[derive(Parser, Debug)]
+#[command(name = "bench_rl", about = "Learner micro-benchmarks: µs and heap allocations per operation")]
+struct Args {
+    /// A tenth of the repetitions (a rougher figure, ten times sooner)
+    #[arg(long)]
+    quick: bool,
+}
 
 struct Counting;
 static ALLOCS: AtomicU64 = AtomicU64::new(0);
@@ -104,9 +114,8 @@ fn filled_agent(algorithm: Algorithm, rng: &mut ChaCha8Rng) -> anyhow::Result<Ag
     Ok(agent)
 }
 
-fn run() -> anyhow::Result<()> {
-    let quick = std::env::args().any(|a| a == "--quick");
-    let scale = if quick { 10 } else { 1 };
+fn run(args: &Args) -> anyhow::Result<()> {
+    let scale = if args.quick { 10 } else { 1 };
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     println!("bench_rl: network 14-128-64-heads, batch 128, replay 10000 (full), one thread");
     println!("{:<46} {:>11} {:>11} {:>10}", "operation", "wall µs/op", "CPU µs/op", "allocs/op");
@@ -165,8 +174,33 @@ fn run() -> anyhow::Result<()> {
 
 fn main() {
     pro_dueling::cli_log::init("bench_rl");
-    if let Err(e) = run() {
+    let args = Args::parse();
+    if let Err(e) = run(&args) {
         eprintln!("bench_rl: {e:#}");
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_is_consistent() {
+        Args::command().debug_assert();
+    }
+
+    #[test]
+    fn usage_block_and_help_agree() {
+        pro_dueling::cli_doc::check(&Args::command(), include_str!("bench_rl.rs"));
+    }
+
+    #[test]
+    fn quick_is_the_only_option() {
+        assert!(!Args::try_parse_from(["bench_rl"]).expect("parses").quick);
+        assert!(Args::try_parse_from(["bench_rl", "--quick"]).expect("parses").quick);
+        assert!(Args::try_parse_from(["bench_rl", "--quik"]).is_err());
+        assert!(Args::try_parse_from(["bench_rl", "quick"]).is_err());
     }
 }

@@ -16,10 +16,12 @@
 //! through walls: they are kinematic), so the cost of moving obstacles shows
 //! in the same run.
 //!
-//! Usage: `cargo run --release --bin bench_sim -- [--steps N] [--rate HZ]
-//! [--world NAME] [--moving N] [--root PACKAGE_DIR]`
+//! Usage: `cargo run --release --bin bench_sim -- [--steps 20000] [--rate 100]
+//! [--world NAME] [--moving 10] [--root PACKAGE_DIR]` (`--help` says what each
+//! option does and its default).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use clap::Parser;
 use pro_dueling::model::{load_robot, load_tasks, load_world, MotionSpec, ModelSearchPath, PlacedShape, Shape, World, WorldModel};
 use pro_dueling::sim::{SimConfig, Simulator};
 use rand::{Rng, SeedableRng};
@@ -41,43 +43,28 @@ fn thread_cpu_time() -> Option<Duration> {
     Some(Duration::from_nanos(ns))
 }
 
+#[derive(Parser, Debug)]
+#[command(name = "bench_sim", about = "Simulation-only control steps per second in each paper world")]
 struct Args {
+    /// Control steps per world
+    #[arg(long, value_name = "N", default_value_t = 20_000)]
     steps: u32,
+    /// Physics rate, Hz
+    #[arg(long, value_name = "HZ", default_value_t = SimConfig::default().physics_rate_hz)]
     rate: f64,
+    /// Measure only this task of config/tasks.yaml [default: every task]
+    #[arg(long, value_name = "NAME")]
     world: Option<String>,
+    /// Extra moving obstacles of each world's second measurement (0: no second measurement)
+    #[arg(long, value_name = "N", default_value_t = 10)]
     moving: usize,
+    /// Package folder (config/, urdf/, worlds/, models/)
+    #[arg(long, value_name = "PACKAGE_DIR", default_value = env!("CARGO_MANIFEST_DIR"))]
     root: PathBuf,
 }
 
-fn parse_args() -> Result<Args> {
-    let mut args = Args {
-        steps: 20_000,
-        rate: SimConfig::default().physics_rate_hz,
-        world: None,
-        moving: 10,
-        root: PathBuf::from(env!("CARGO_MANIFEST_DIR")),
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut value = || it.next().with_context(|| format!("{a} needs a value"));
-        match a.as_str() {
-            "--steps" => args.steps = value()?.parse().context("--steps")?,
-            "--rate" => args.rate = value()?.parse().context("--rate")?,
-            "--world" => args.world = Some(value()?),
-            "--moving" => args.moving = value()?.parse().context("--moving")?,
-            "--root" => args.root = PathBuf::from(value()?),
-            "-h" | "--help" => {
-                println!("bench_sim [--steps N (20000)] [--rate HZ (100)] [--world NAME] [--moving N (10)] [--root PACKAGE_DIR]");
-                std::process::exit(0);
-            }
-            other => bail!("unknown argument '{other}' (try --help)"),
-        }
-    }
-    Ok(args)
-}
-
 fn run() -> Result<()> {
-    let args = parse_args()?;
+    let args = Args::parse();
     let robot_path = args.root.join("urdf/pro_dueling_burger.urdf");
     let robot =
         load_robot(&robot_path).with_context(|| format!("loading {}", robot_path.display()))?;
@@ -207,5 +194,33 @@ fn main() {
     if let Err(e) = run() {
         eprintln!("bench_sim: {e:#}");
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_is_consistent() {
+        Args::command().debug_assert();
+    }
+
+    #[test]
+    fn usage_block_and_help_agree() {
+        pro_dueling::cli_doc::check(&Args::command(), include_str!("bench_sim.rs"));
+    }
+
+    #[test]
+    fn defaults_and_errors() {
+        let a = Args::try_parse_from(["bench_sim"]).expect("no arguments parse");
+        assert_eq!((a.steps, a.rate, a.moving, a.world), (20_000, 100.0, 10, None));
+        assert_eq!(a.root, PathBuf::from(env!("CARGO_MANIFEST_DIR")));
+        let a = Args::try_parse_from(["bench_sim", "--steps", "5000", "--world", "mixed1", "--moving", "0"]).expect("parses");
+        assert_eq!((a.steps, a.world.as_deref(), a.moving), (5000, Some("mixed1"), 0));
+        for bad in [&["--step", "5"][..], &["--steps"], &["--rate", "fast"], &["mixed1"]] {
+            assert!(Args::try_parse_from(std::iter::once("bench_sim").chain(bad.iter().copied())).is_err(), "{bad:?} parsed");
+        }
     }
 }

@@ -24,30 +24,37 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-/// Options of one benchmark run.
-#[derive(Debug, Clone)]
+/// Options of one benchmark run (also `bench_ros`'s command-line options).
+#[derive(Debug, Clone, clap::Args)]
 pub struct BenchOptions {
-    /// Measured round trips per loop and round.
+    /// Measured round trips per loop and round
+    #[arg(long, value_name = "N", default_value_t = 1000)]
     pub steps: usize,
-    /// Unmeasured round trips before each measurement (connections warm up).
+    /// Unmeasured round trips before each measurement (connections warm up)
+    #[arg(long, value_name = "N", default_value_t = 100)]
     pub warmup: usize,
-    /// Rounds; each round measures ping-pong, then lockstep.
+    /// Rounds; each round measures ping-pong, then lockstep
+    #[arg(long, value_name = "N", default_value_t = 10)]
     pub rounds: usize,
-    /// World file for the sim node.
+    /// World file for the sim node
+    #[arg(long, value_name = "FILE", default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/empty.world"))]
     pub world: PathBuf,
-    /// URDF file for the sim node.
+    /// URDF file for the sim node
+    #[arg(long, value_name = "FILE", default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/pro_dueling_burger.urdf"))]
     pub robot: PathBuf,
     /// Set `/use_sim_time` for the sim node, as `sim.launch` does (rosrust
-    /// then subscribes the node to its own `/clock`).
+    /// then subscribes the node to its own `/clock`); `--no-sim-time` does not.
+    #[arg(long = "no-sim-time", action = clap::ArgAction::SetFalse, help = "Run the sim node with /use_sim_time false (sim.launch sets it true)")]
     pub sim_time: bool,
     /// Every command, linear m/s and angular rad/s (the robot drives in a
     /// circle, so it never reaches a wall however long the run).
+    #[arg(skip = (0.15, 0.75))]
     pub command: (f64, f64),
-    /// Measure the ping-pong only (no sim node), with pongs of this many
-    /// ranges.
+    /// Measure the ping-pong only (no sim node), with pongs of this many ranges [default: ping-pong and lockstep]
+    #[arg(long, value_name = "SAMPLES")]
     pub ping_only: Option<usize>,
-    /// Also wait, each step, for the `odom` stamped like the scan, as a
-    /// trainer does (default: `cmd_vel` -> `scan` only).
+    /// Also wait, each step, for the `odom` stamped like the scan, as a trainer does [default: cmd_vel -> scan only]
+    #[arg(long = "odom")]
     pub with_odom: bool,
 }
 

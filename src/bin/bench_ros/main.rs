@@ -1,15 +1,31 @@
-//! `cargo run --release --bin bench_ros [-- --steps N --rounds N --world FILE --robot FILE --no-sim-time --ping-only SAMPLES]`
+//! `cargo run --release --bin bench_ros [-- --steps 1000 --warmup 100 --rounds 10
+//! --world FILE --robot FILE --no-sim-time --odom --ping-only SAMPLES --sim-node FILE]`
 //!
 //! Measures lockstep round trips per second (`cmd_vel` -> `scan`, sim node in
 //! its own process) and the bare rosrust topic ping-pong between two
 //! processes, on a private ROS master, and prints both and their ratio.
-//! `--echo N` is the internal echo mode of the ping-pong.
+//! `--echo N` is the internal echo mode of the ping-pong. `--help` says what
+//! each option does and its default.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use clap::Parser;
 mod harness;
 
 use harness::{BenchOptions, BenchReport, Timings};
 use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "bench_ros", about = "Lockstep round trips per second against the bare rosrust ping-pong")]
+struct Cli {
+    #[command(flatten)]
+    opts: BenchOptions,
+    /// The sim node binary [default: pd_sim_node beside this binary]
+    #[arg(long, value_name = "FILE")]
+    sim_node: Option<PathBuf>,
+    /// Internal: run as the ping-pong's echo process, answering with scans of N ranges [default: run the benchmark]
+    #[arg(long, value_name = "N", exclusive = true)]
+    echo: Option<usize>,
+}
 
 fn main() {
     pro_dueling::cli_log::init("bench_ros");
@@ -19,54 +35,15 @@ fn main() {
     }
 }
 
-fn value<T: std::str::FromStr>(args: &mut impl Iterator<Item = String>, flag: &str) -> Result<T> {
-    let v = args
-        .next()
-        .with_context(|| format!("{flag} needs a value"))?;
-    v.parse()
-        .map_err(|_| anyhow::anyhow!("{flag}: cannot parse {v:?}"))
-}
-
 fn run() -> Result<()> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut opts = BenchOptions {
-        steps: 1000,
-        warmup: 100,
-        rounds: 10,
-        world: root.join("worlds/empty.world"),
-        robot: root.join("urdf/pro_dueling_burger.urdf"),
-        sim_time: true,
-        command: (0.15, 0.75),
-        ping_only: None,
-        with_odom: false,
-    };
-    let exe = std::env::current_exe().context("cannot find this binary")?;
-    let mut sim_node = exe.with_file_name("pd_sim_node");
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--echo" => {
-                let samples: usize = value(&mut args, "--echo")?;
-                return Ok(harness::echo_main(samples)?);
-            }
-            "--steps" => opts.steps = value(&mut args, "--steps")?,
-            "--warmup" => opts.warmup = value(&mut args, "--warmup")?,
-            "--rounds" => opts.rounds = value(&mut args, "--rounds")?,
-            "--world" => opts.world = value(&mut args, "--world")?,
-            "--robot" => opts.robot = value(&mut args, "--robot")?,
-            "--no-sim-time" => opts.sim_time = false,
-            "--odom" => opts.with_odom = true,
-            "--sim-node" => sim_node = value(&mut args, "--sim-node")?,
-            "--ping-only" => opts.ping_only = Some(value(&mut args, "--ping-only")?),
-            "-h" | "--help" => {
-                println!("usage: bench_ros [--steps N] [--warmup N] [--rounds N] [--world FILE] [--robot FILE] [--no-sim-time] [--odom] [--ping-only SAMPLES] [--sim-node FILE]");
-                return Ok(());
-            }
-            other => bail!("unknown argument {other:?} (try --help)"),
-        }
+    let cli = Cli::parse();
+    if let Some(samples) = cli.echo {
+        return Ok(harness::echo_main(samples)?);
     }
-    let report = harness::run(&opts, &exe, &sim_node)?;
-    print_report(&opts, &report);
+    let exe = std::env::current_exe().context("cannot find this binary")?;
+    let sim_node = cli.sim_node.unwrap_or_else(|| exe.with_file_name("pd_sim_node"));
+    let report = harness::run(&cli.opts, &exe, &sim_node)?;
+    print_report(&cli.opts, &report);
     Ok(())
 }
 
@@ -148,4 +125,51 @@ fn print_report(opts: &BenchOptions, r: &BenchReport) {
         "checks: {} stamp errors; after the last round the robot is {:.3} m from the centre of its commanded circle (radius {:.3} m)",
         r.stamp_errors, d, radius
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
+        Cli::try_parse_from(std::iter::once("bench_ros").chain(args.iter().copied()))
+    }
+
+    #[test]
+    fn the_command_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn usage_block_and_help_agree() {
+        let docs = [include_str!("main.rs"), include_str!("harness.rs")].concat();
+        pro_dueling::cli_doc::check(&Cli::command(), &docs);
+    }
+
+    #[test]
+    fn defaults_are_the_documented_ones() {
+        let c = parse(&[]).expect("no arguments parse");
+        let o = &c.opts;
+        assert_eq!((o.steps, o.warmup, o.rounds, o.sim_time, o.with_odom, o.ping_only), (1000, 100, 10, true, false, None));
+        assert_eq!(o.command, (0.15, 0.75));
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        assert_eq!((o.world.clone(), o.robot.clone()), (root.join("worlds/empty.world"), root.join("urdf/pro_dueling_burger.urdf")));
+        assert!(c.sim_node.is_none() && c.echo.is_none());
+    }
+
+    #[test]
+    fn readme_invocations_and_flags_parse() {
+        let c = parse(&["--steps", "2000", "--rounds", "2", "--no-sim-time", "--odom", "--ping-only", "61"]).expect("parses");
+        assert_eq!((c.opts.steps, c.opts.rounds, c.opts.sim_time, c.opts.with_odom, c.opts.ping_only), (2000, 2, false, true, Some(61)));
+        // The harness starts this binary with `--echo N` as the echo process.
+        assert_eq!(parse(&["--echo", "61"]).expect("parses").echo, Some(61));
+    }
+
+    #[test]
+    fn unknown_and_mixed_arguments_are_errors() {
+        for args in [&["--step", "5"][..], &["--steps"], &["--rounds", "x"], &["--echo", "61", "--steps", "5"], &["fast"]] {
+            assert!(parse(args).is_err(), "{args:?} parsed");
+        }
+    }
 }
