@@ -1,7 +1,7 @@
 //! Navigation with a trained model, without ROS: the [`Navigator`] that
 //! turns observations into commands towards a goal, the pairing of scans
 //! with odometry, `navigate_node`'s parameters and the model files it loads.
-//! `ros::navigate` is the node around it; `pd_train_sim navigate` drives the
+//! `ros::navigate` is the node around it; `pd_train_sim drive` drives the
 //! in-process simulator with the same [`Navigator`].
 
 pub mod error;
