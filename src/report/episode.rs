@@ -1,9 +1,10 @@
 //! One finished training episode = one row of `RUN/episodes.csv`.
 //!
-//! The CSV is written by hand (no quoting is ever needed: every field is a
-//! number or an outcome word). Floats are written with Rust's shortest
-//! round-trip formatting, so reading a row back gives bit-identical values.
+//! Written and read with the `csv` crate ([`super::csv_io`]); floats in
+//! Rust's shortest round-trip form, so reading a row back gives
+//! bit-identical values.
 
+use super::csv_io::{self, display, display_opt};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -57,7 +58,8 @@ impl FromStr for Outcome {
 }
 
 /// One CSV row: the trainer's per-episode record plus the rolling success
-/// rate, which [`crate::report::RunDir::append_episode`] fills in.
+/// rate, which [`crate::report::RunDir::append_episode`] fills in. Its serde
+/// form is the CSV row (columns [`EPISODE_COLUMNS`], floats as `Display`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
     /// Episode number as the trainer counts it (the paper's "round"); rows
@@ -66,21 +68,26 @@ pub struct EpisodeRecord {
     /// Control steps taken (one step = one control period, 0.2 s).
     pub steps: u32,
     /// Sum of the rewards of the episode (undiscounted).
-    #[serde(rename = "return")]
+    #[serde(rename = "return", serialize_with = "display")]
     pub episode_return: f64,
     pub outcome: Outcome,
     /// Exploration rate at the end of the episode.
+    #[serde(serialize_with = "display")]
     pub epsilon: f64,
     /// Mean training loss over the learning steps of the episode; `None`
     /// (an empty CSV field) when no learning step happened (replay warm-up).
+    #[serde(serialize_with = "display_opt")]
     pub mean_loss: Option<f64>,
     /// Wall-clock seconds this episode took (not cumulative, so a resumed
     /// run needs no offset; a run's wall time is the sum).
+    #[serde(serialize_with = "display")]
     pub wall_time_s: f64,
     /// Environment steps per wall-clock second during this episode.
+    #[serde(serialize_with = "display")]
     pub env_steps_per_s: f64,
     /// Fraction of goal outcomes over the last `rolling_window` episodes
     /// including this one (fewer at the start of a run).
+    #[serde(serialize_with = "display")]
     pub success_rate_rolling: f64,
 }
 
@@ -104,59 +111,8 @@ pub fn episode_header() -> String {
 
 impl EpisodeRecord {
     /// The row as one CSV line, terminated by `\n`.
-    pub fn to_csv_line(&self) -> String {
-        let loss = self.mean_loss.map(|l| l.to_string()).unwrap_or_default();
-        format!(
-            "{},{},{},{},{},{},{},{},{}\n",
-            self.episode,
-            self.steps,
-            self.episode_return,
-            self.outcome,
-            self.epsilon,
-            loss,
-            self.wall_time_s,
-            self.env_steps_per_s,
-            self.success_rate_rolling
-        )
-    }
-
-    /// Parses one line (without its newline) laid out as [`EPISODE_COLUMNS`].
-    /// The error message names the column and the value.
-    pub fn from_csv_line(line: &str) -> Result<Self, String> {
-        let fields: Vec<&str> = line.trim_end_matches('\r').split(',').collect();
-        if fields.len() != EPISODE_COLUMNS.len() {
-            return Err(format!(
-                "expected {} fields, found {}",
-                EPISODE_COLUMNS.len(),
-                fields.len()
-            ));
-        }
-        fn num<T: FromStr>(fields: &[&str], i: usize) -> Result<T, String> {
-            fields[i].trim().parse::<T>().map_err(|_| {
-                format!(
-                    "column '{}': '{}' is not a number of the expected kind",
-                    EPISODE_COLUMNS[i], fields[i]
-                )
-            })
-        }
-        let mean_loss = if fields[5].trim().is_empty() {
-            None
-        } else {
-            Some(num::<f64>(&fields, 5)?)
-        };
-        Ok(Self {
-            episode: num(&fields, 0)?,
-            steps: num(&fields, 1)?,
-            episode_return: num(&fields, 2)?,
-            outcome: fields[3]
-                .parse()
-                .map_err(|e| format!("column 'outcome': {e}"))?,
-            epsilon: num(&fields, 4)?,
-            mean_loss,
-            wall_time_s: num(&fields, 6)?,
-            env_steps_per_s: num(&fields, 7)?,
-            success_rate_rolling: num(&fields, 8)?,
-        })
+    pub fn to_csv_line(&self) -> Vec<u8> {
+        csv_io::to_csv(None, [self])
     }
 }
 
@@ -178,13 +134,31 @@ mod tests {
         }
     }
 
+    /// One line under the header, read back.
+    fn parse(line: &[u8]) -> Result<EpisodeRecord, csv_io::CsvError> {
+        let text = [format!("{}\n", episode_header()).as_bytes(), line].concat();
+        let mut rows = csv_io::CsvRows::new(&text, &EPISODE_COLUMNS)?;
+        assert!(rows.next_row()?);
+        rows.parse()
+    }
+
+    #[test]
+    fn header_is_the_serde_field_names() {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.serialize(sample()).unwrap();
+        let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+        assert_eq!(text.lines().next(), Some(episode_header().as_str()));
+    }
+
     #[test]
     fn csv_round_trip_is_bit_exact() {
         let r = sample();
         let line = r.to_csv_line();
-        assert!(line.ends_with('\n'));
-        assert_eq!(line.matches(',').count(), EPISODE_COLUMNS.len() - 1);
-        let back = EpisodeRecord::from_csv_line(line.trim_end()).unwrap();
+        assert_eq!(
+            String::from_utf8(line.clone()).unwrap(),
+            "7,123,0.1,collision,0.987654321,0.3333333333333333,0.25,492,0.4\n"
+        );
+        let back = parse(&line).unwrap();
         assert_eq!(back, r);
         assert_eq!(back.episode_return.to_bits(), r.episode_return.to_bits());
     }
@@ -196,17 +170,32 @@ mod tests {
             ..sample()
         };
         let line = r.to_csv_line();
-        assert!(line.contains(",collision,0.987654321,,0.25,"), "{line}");
-        assert_eq!(EpisodeRecord::from_csv_line(line.trim_end()).unwrap(), r);
+        let text = String::from_utf8(line.clone()).unwrap();
+        assert!(text.contains(",collision,0.987654321,,0.25,"), "{text}");
+        assert_eq!(parse(&line).unwrap(), r);
+    }
+
+    #[test]
+    fn small_and_whole_floats_keep_their_display_form() {
+        let r = EpisodeRecord {
+            episode_return: -211.0,
+            epsilon: 1.0,
+            mean_loss: Some(1e-7),
+            wall_time_s: 0.001632221,
+            ..sample()
+        };
+        let text = String::from_utf8(r.to_csv_line()).unwrap();
+        assert!(text.starts_with("7,123,-211,collision,1,0.0000001,0.001632221,492,"), "{text}");
     }
 
     #[test]
     fn bad_rows_name_the_column() {
-        let e = EpisodeRecord::from_csv_line("1,2,3,crashed,0,,1,1,0").unwrap_err();
-        assert!(e.contains("outcome") && e.contains("crashed"), "{e}");
-        let e = EpisodeRecord::from_csv_line("1,two,3,goal,0,,1,1,0").unwrap_err();
-        assert!(e.contains("'steps'") && e.contains("two"), "{e}");
-        let e = EpisodeRecord::from_csv_line("1,2,3,goal").unwrap_err();
-        assert!(e.contains("expected 9 fields"), "{e}");
+        let e = parse(b"1,2,3,crashed,0,,1,1,0\n").unwrap_err();
+        assert_eq!(e.line, 2);
+        assert!(e.message.contains("'outcome'") && e.message.contains("crashed"), "{e:?}");
+        let e = parse(b"1,two,3,goal,0,,1,1,0\n").unwrap_err();
+        assert_eq!(e.message, "column 'steps': 'two': invalid digit found in string");
+        let e = parse(b"1,2,3,goal\n").unwrap_err();
+        assert!(e.message.contains("expected 9 fields"), "{e:?}");
     }
 }

@@ -2,6 +2,7 @@
 //! plots and the comparison tables. No ROS, no simulator: plain data in,
 //! files out. Definitions of every metric are in `docs/report.md`.
 pub mod convert;
+mod csv_io;
 pub mod episode;
 pub mod error;
 pub mod figures;
@@ -23,7 +24,7 @@ pub use metrics::{ConvergenceOptions, MeanSd, Smoothness};
 pub use path_record::PathRecord;
 pub use run_data::{finish_run, LoadedRun, ReportOptions};
 pub use convert::eval_rows;
-pub use run_dir::{read_episodes, EvalRow, RunDir, RunDirOptions, RunFiles, EVALS_HEADER};
+pub use run_dir::{read_episodes, EvalRow, RunDir, RunDirOptions, RunFiles, EVALS_COLUMNS};
 pub use shortest_path::{shortest_path, PlannerOptions, ShortestPath};
 pub use summary::{BoundSummary, GreedySummary, RunMeta, RunSummary};
 pub use table::{ablation_table, markdown_tables, steps_table, AblationRow};

@@ -1,5 +1,6 @@
 //! A driven path (the greedy evaluation of a trained model), as poses.
 
+use super::csv_io::{self, display, CsvError, CsvRows};
 use super::episode::Outcome;
 use crate::model::Pose2;
 use serde::{Deserialize, Serialize};
@@ -18,6 +19,21 @@ pub struct PathRecord {
 /// every row (empty when unknown) so the file stands alone.
 pub const PATH_COLUMNS: [&str; 5] = ["step", "x", "y", "yaw", "outcome"];
 
+/// One line of `eval_path.csv`: a pose. `step` is written, not read (the
+/// poses are in file order).
+#[derive(Debug, Serialize, Deserialize)]
+struct PathRow {
+    #[serde(skip_deserializing)]
+    step: usize,
+    #[serde(serialize_with = "display")]
+    x: f64,
+    #[serde(serialize_with = "display")]
+    y: f64,
+    #[serde(serialize_with = "display")]
+    yaw: f64,
+    outcome: Option<Outcome>,
+}
+
 impl PathRecord {
     /// Control steps driven.
     pub fn steps(&self) -> usize {
@@ -31,49 +47,28 @@ impl PathRecord {
 
     /// The whole CSV file, header included.
     pub fn to_csv(&self) -> String {
-        let outcome = self.outcome.map(|o| o.as_str()).unwrap_or("");
-        let mut s = PATH_COLUMNS.join(",");
-        s.push('\n');
-        for (i, p) in self.poses.iter().enumerate() {
-            s.push_str(&format!("{i},{},{},{},{outcome}\n", p.x, p.y, p.yaw));
-        }
-        s
+        let rows = self.poses.iter().enumerate().map(|(step, p)| PathRow {
+            step,
+            x: p.x,
+            y: p.y,
+            yaw: p.yaw,
+            outcome: self.outcome,
+        });
+        String::from_utf8(csv_io::to_csv(Some(&PATH_COLUMNS), rows))
+            .expect("numbers and outcome words are ASCII")
     }
 
-    /// Parses a whole CSV file; the error is `(1-based line, message)`.
+    /// Parses a whole CSV file, by column name (`step` is not needed); the
+    /// error is `(1-based line, message)`. The outcome is the last
+    /// non-empty one.
     pub fn from_csv(text: &str) -> Result<Self, (usize, String)> {
-        let mut lines = text.lines().enumerate();
-        match lines.next() {
-            Some((_, h)) if h.trim() == PATH_COLUMNS.join(",") => {}
-            Some((_, h)) => {
-                return Err((
-                    1,
-                    format!("header '{h}' is not '{}'", PATH_COLUMNS.join(",")),
-                ))
-            }
-            None => return Err((1, "empty file".into())),
-        }
+        let err = |e: CsvError| (e.line, e.message);
+        let mut rows = CsvRows::new(text.as_bytes(), &PATH_COLUMNS[1..]).map_err(err)?;
         let mut rec = PathRecord::default();
-        for (i, line) in lines {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let f: Vec<&str> = line.split(',').collect();
-            if f.len() != PATH_COLUMNS.len() {
-                return Err((i + 1, format!("expected 5 fields, found {}", f.len())));
-            }
-            let num = |k: usize| {
-                f[k].trim().parse::<f64>().map_err(|_| {
-                    (
-                        i + 1,
-                        format!("column '{}': '{}' is not a number", PATH_COLUMNS[k], f[k]),
-                    )
-                })
-            };
-            rec.poses.push(Pose2::new(num(1)?, num(2)?, num(3)?));
-            if !f[4].trim().is_empty() {
-                rec.outcome = Some(f[4].parse().map_err(|e| (i + 1, e))?);
-            }
+        while rows.next_row().map_err(err)? {
+            let row: PathRow = rows.parse().map_err(err)?;
+            rec.poses.push(Pose2::new(row.x, row.y, row.yaw));
+            rec.outcome = row.outcome.or(rec.outcome);
         }
         Ok(rec)
     }
@@ -106,6 +101,9 @@ mod tests {
             PathRecord::from_csv("step,x,y,yaw,outcome\n0,0,0,0,\n1,a,0,0,\n").unwrap_err();
         assert_eq!(line, 3);
         assert!(msg.contains("'x'"), "{msg}");
+        assert!(msg.contains("'x': 'a'"), "{msg}");
         assert_eq!(PathRecord::from_csv("x,y\n").unwrap_err().0, 1);
+        let (line, msg) = PathRecord::from_csv("step,x,y,yaw,outcome\n0,0,0,0,lost\n").unwrap_err();
+        assert!(line == 2 && msg.contains("'outcome'") && msg.contains("lost"), "{msg}");
     }
 }

@@ -21,7 +21,8 @@
 //! which resume drops and the episode is re-run; the other order could lose
 //! a row, which resume reports as [`ReportError::MissingRows`].
 
-use super::episode::{episode_header, EpisodeRecord};
+use super::csv_io::{self, display, CsvError, CsvRows};
+use super::episode::{episode_header, EpisodeRecord, EPISODE_COLUMNS};
 use super::error::ReportError;
 use super::path_record::PathRecord;
 use super::summary::RunSummary;
@@ -70,12 +71,22 @@ const SUMMARY: &str = "summary.json";
 const EVAL_PATH: &str = "eval_path.csv";
 const EVALS: &str = "evals.csv";
 
-/// Header of `RUN/evals.csv`.
-pub const EVALS_HEADER: &str = "episode,runs,goals,outcome,steps,return,path_length_m,best";
+/// Header of `RUN/evals.csv`, in column order.
+pub const EVALS_COLUMNS: [&str; 8] = [
+    "episode",
+    "runs",
+    "goals",
+    "outcome",
+    "steps",
+    "return",
+    "path_length_m",
+    "best",
+];
 
 /// One greedy run made during training (`trainer.eval_every`): a row of
 /// `RUN/evals.csv`. `best` marks the runs whose network became the kept one
-/// (the last marked row is the network in `model.safetensors`).
+/// (the last marked row is the network in `model.safetensors`). Its serde
+/// form is the CSV row (floats as `Display`, `best` as `1`/`0`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EvalRow {
     /// Training episodes finished before the evaluation.
@@ -86,28 +97,16 @@ pub struct EvalRow {
     /// `goal` when every run reached it, else the first other outcome.
     pub outcome: super::episode::Outcome,
     /// Means over the runs.
+    #[serde(serialize_with = "display")]
     pub steps: f64,
-    #[serde(rename = "return")]
+    #[serde(rename = "return", serialize_with = "display")]
     pub episode_return: f64,
+    #[serde(serialize_with = "display")]
     pub path_length_m: f64,
+    #[serde(with = "csv_io::bool_digit")]
     pub best: bool,
 }
 
-impl EvalRow {
-    fn to_csv_line(&self) -> String {
-        format!(
-            "{},{},{},{},{},{},{},{}\n",
-            self.episode,
-            self.runs,
-            self.goals,
-            self.outcome,
-            self.steps,
-            self.episode_return,
-            self.path_length_m,
-            self.best as u8
-        )
-    }
-}
 const WORLD: &str = "world_2d.json";
 const CHECKPOINTS: &str = "checkpoints";
 const PLOTS: &str = "plots";
@@ -196,6 +195,13 @@ impl RunDir {
         let csv = root.join(EPISODES);
         let bytes = fs::read(&csv).map_err(|e| ReportError::io(&csv, e))?;
         let scan = scan_rows(&csv, &bytes, checkpoint_episode)?;
+        if !scan.standard_header {
+            return Err(ReportError::Csv {
+                path: csv,
+                line: 1,
+                message: format!("the header is not '{}', the column order new rows are appended in", episode_header()),
+            });
+        }
         if let Some(ckpt) = checkpoint_episode {
             let last = scan.rows.last().map(|r| r.episode);
             if last != Some(ckpt) {
@@ -256,7 +262,7 @@ impl RunDir {
         // except for the rare torn write that resume repairs.
         let res = self
             .episodes
-            .write_all(line.as_bytes())
+            .write_all(&line)
             .and_then(|_| self.episodes.flush())
             .and_then(|_| {
                 if self.options.sync_each_row {
@@ -321,11 +327,7 @@ impl RunDir {
     /// Rewrites `evals.csv` with `rows` (atomically): the trainer's list is
     /// the truth (it is checkpointed), so a resumed run writes it whole again.
     pub fn write_evals(&self, rows: &[EvalRow]) -> Result<(), ReportError> {
-        let mut text = format!("{EVALS_HEADER}\n");
-        for r in rows {
-            text.push_str(&r.to_csv_line());
-        }
-        write_atomic(&self.root.join(EVALS), text.as_bytes())
+        write_atomic(&self.root.join(EVALS), &csv_io::to_csv(Some(&EVALS_COLUMNS), rows))
     }
 
     /// Writes `world_2d.json` (atomically).
@@ -386,8 +388,9 @@ impl RunFiles {
     }
 }
 
-/// Reads every complete row of an `episodes.csv`; a torn last line (no
-/// newline) is skipped, any other bad line is an error naming it.
+/// Reads every complete row of an `episodes.csv`, by column name; a torn
+/// last line (no newline) is skipped, any other bad line is an error naming
+/// it.
 pub fn read_episodes(path: &Path) -> Result<Vec<EpisodeRecord>, ReportError> {
     let bytes = fs::read(path).map_err(|e| ReportError::io(path, e))?;
     scan_rows(path, &bytes, Some(u32::MAX)).map(|s| s.rows)
@@ -397,60 +400,47 @@ struct Scan {
     rows: Vec<EpisodeRecord>,
     /// Bytes of the file to keep (header + kept rows).
     keep_bytes: usize,
+    /// The header is [`EPISODE_COLUMNS`] in that order (rows can be appended).
+    standard_header: bool,
 }
 
-/// Walks the file's lines. Keeps complete rows with `episode <= cut`
+/// Reads the file's rows. Keeps complete rows with `episode <= cut`
 /// (`None` = keep nothing), stops at the first row past the cut or at a torn
 /// final line.
 fn scan_rows(path: &Path, bytes: &[u8], cut: Option<u32>) -> Result<Scan, ReportError> {
-    let csv_err = |line: usize, message: String| ReportError::Csv {
+    let csv_err = |e: CsvError| ReportError::Csv {
         path: path.to_path_buf(),
-        line,
-        message,
+        line: e.line,
+        message: e.message,
     };
-    // Work on bytes and decode per line: a torn write may end the file in
-    // the middle of anything.
-    let mut pos = 0usize;
-    let mut line_no = 0usize;
+    // A torn write may end the file in the middle of anything: read whole
+    // lines only.
+    let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    if whole == 0 && !bytes.is_empty() {
+        return Err(csv_err(CsvError {
+            line: 1,
+            message: format!("the header '{}' is not a whole line", episode_header()),
+        }));
+    }
+    let mut reader = CsvRows::new(&bytes[..whole], &EPISODE_COLUMNS).map_err(csv_err)?;
+    let standard_header = reader.header().iter().eq(EPISODE_COLUMNS);
     let mut rows: Vec<EpisodeRecord> = Vec::new();
-    let mut keep = 0usize;
-    let header = episode_header();
-    while pos < bytes.len() {
-        line_no += 1;
-        let (end, complete) = match bytes[pos..].iter().position(|&b| b == b'\n') {
-            Some(i) => (pos + i, true),
-            None => (bytes.len(), false),
-        };
-        let line = String::from_utf8_lossy(&bytes[pos..end]);
-        let next = if complete { end + 1 } else { end };
-        if line_no == 1 {
-            if !complete || line.trim_end_matches('\r') != header {
-                return Err(csv_err(1, format!("header is not '{header}'")));
-            }
-            keep = next;
-            pos = next;
-            continue;
-        }
-        if !complete {
-            break; // torn final line
-        }
+    let mut keep = reader.end_byte();
+    loop {
         // Everything after the checkpointed row is dropped unread.
         let reached = match cut {
             None => true,
             Some(c) => rows.last().is_some_and(|r| r.episode >= c),
         };
-        if reached {
+        if reached || !reader.next_row().map_err(csv_err)? {
             break;
         }
-        if line.trim().is_empty() {
-            return Err(csv_err(line_no, "empty line inside the file".into()));
-        }
-        let rec = EpisodeRecord::from_csv_line(&line).map_err(|m| csv_err(line_no, m))?;
+        let rec: EpisodeRecord = reader.parse().map_err(csv_err)?;
         if let Some(prev) = rows.last() {
             if rec.episode <= prev.episode {
                 return Err(ReportError::EpisodeOrder {
                     path: path.to_path_buf(),
-                    line: line_no,
+                    line: reader.line(),
                     previous: prev.episode,
                     episode: rec.episode,
                 });
@@ -459,18 +449,15 @@ fn scan_rows(path: &Path, bytes: &[u8], cut: Option<u32>) -> Result<Scan, Report
         match cut {
             Some(c) if rec.episode <= c => {
                 rows.push(rec);
-                keep = next;
+                keep = reader.end_byte();
             }
             _ => break,
         }
-        pos = next;
-    }
-    if line_no == 0 {
-        return Err(csv_err(1, "empty file (no header)".into()));
     }
     Ok(Scan {
         rows,
         keep_bytes: keep,
+        standard_header,
     })
 }
 
@@ -665,7 +652,7 @@ mod tests {
         let csv = root.join(EPISODES);
         let row9 = ep(9, Outcome::Goal).to_csv_line();
         let mut f = OpenOptions::new().append(true).open(&csv).unwrap();
-        f.write_all(&row9.as_bytes()[..row9.len() / 2]).unwrap();
+        f.write_all(&row9[..row9.len() / 2]).unwrap();
         drop(f);
         // the last checkpoint holds episode 6: rows 7 and 8 must go too
         let mut run = RunDir::open_for_resume(&root, Some(6)).unwrap();
