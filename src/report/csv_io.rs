@@ -48,7 +48,10 @@ pub(crate) mod bool_digit {
 }
 
 /// A header line (when given) and one line per row, each ended by `\n`.
-pub(crate) fn to_csv<T: Serialize>(header: Option<&[&str]>, rows: impl IntoIterator<Item = T>) -> Vec<u8> {
+pub(crate) fn to_csv<T: Serialize>(
+    header: Option<&[&str]>,
+    rows: impl IntoIterator<Item = T>,
+) -> Vec<u8> {
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
         .terminator(csv::Terminator::Any(b'\n'))
@@ -155,13 +158,17 @@ impl<'a> CsvRows<'a> {
         };
         // A row's position is where the reader began to look for it, before
         // the empty lines it skipped.
-        let start = usize::try_from(pos.byte()).unwrap_or(usize::MAX).min(self.text.len());
+        let start = usize::try_from(pos.byte())
+            .unwrap_or(usize::MAX)
+            .min(self.text.len());
         let skipped = self.text[start..]
             .iter()
             .take_while(|&&b| b == b'\n' || b == b'\r')
             .filter(|&&b| b == b'\n')
             .count();
-        usize::try_from(pos.line()).unwrap_or(usize::MAX).saturating_add(skipped)
+        usize::try_from(pos.line())
+            .unwrap_or(usize::MAX)
+            .saturating_add(skipped)
     }
 
     /// Bytes of the text up to the end of the row last read (after its
@@ -176,7 +183,11 @@ impl<'a> CsvRows<'a> {
         if self.row.len() != self.header.len() {
             return Err(CsvError::new(
                 line,
-                format!("expected {} fields, found {}", self.header.len(), self.row.len()),
+                format!(
+                    "expected {} fields, found {}",
+                    self.header.len(),
+                    self.row.len()
+                ),
             ));
         }
         let header = csv::ByteRecord::from(self.header.clone());
@@ -219,7 +230,10 @@ struct FailedAt<T>(Result<T, usize>);
 impl<'de, T: Deserialize<'de>> Deserialize<'de> for FailedAt<T> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let values = Cell::new(0);
-        let row = T::deserialize(Counting { inner: d, values: &values });
+        let row = T::deserialize(Counting {
+            inner: d,
+            values: &values,
+        });
         Ok(Self(row.map_err(|_| values.get().saturating_sub(1))))
     }
 }
@@ -240,7 +254,10 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Counting<'_, D> {
         fields: &'static [&'static str],
         visitor: V,
     ) -> Result<V::Value, D::Error> {
-        let visitor = Counting { inner: visitor, values: self.values };
+        let visitor = Counting {
+            inner: visitor,
+            values: self.values,
+        };
         self.inner.deserialize_struct(name, fields, visitor)
     }
 
@@ -263,14 +280,20 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Counting<'_, V> {
     }
 
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<V::Value, A::Error> {
-        self.inner.visit_map(Counting { inner: map, values: self.values })
+        self.inner.visit_map(Counting {
+            inner: map,
+            values: self.values,
+        })
     }
 }
 
 impl<'de, A: MapAccess<'de>> MapAccess<'de> for Counting<'_, A> {
     type Error = A::Error;
 
-    fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, A::Error> {
+    fn next_key_seed<K: DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, A::Error> {
         self.inner.next_key_seed(seed)
     }
 
@@ -306,8 +329,16 @@ mod tests {
     #[test]
     fn numbers_are_written_as_display_and_read_back_exactly() {
         let data = [
-            Row { x: 1.0, y: Some(1e-7), flag: true },
-            Row { x: 0.1 + 0.2, y: None, flag: false },
+            Row {
+                x: 1.0,
+                y: Some(1e-7),
+                flag: true,
+            },
+            Row {
+                x: 0.1 + 0.2,
+                y: None,
+                flag: false,
+            },
         ];
         let text = String::from_utf8(to_csv(Some(&["x", "y", "flag"]), &data)).unwrap();
         assert_eq!(text, "x,y,flag\n1,0.0000001,1\n0.30000000000000004,,0\n");
@@ -317,8 +348,22 @@ mod tests {
     #[test]
     fn columns_are_found_by_name() {
         let got = rows("flag , y,x\n1, 2 ,3\n\n  \n0,,4").unwrap();
-        assert_eq!(got[0], Row { x: 3.0, y: Some(2.0), flag: true });
-        assert_eq!(got[1], Row { x: 4.0, y: None, flag: false });
+        assert_eq!(
+            got[0],
+            Row {
+                x: 3.0,
+                y: Some(2.0),
+                flag: true
+            }
+        );
+        assert_eq!(
+            got[1],
+            Row {
+                x: 4.0,
+                y: None,
+                flag: false
+            }
+        );
     }
 
     #[test]
@@ -327,7 +372,10 @@ mod tests {
         assert_eq!(e.line, 3);
         assert!(e.message.contains("column 'y': 'b'"), "{e:?}");
         let e = rows("x,y,flag\n1,2,7\n").unwrap_err();
-        assert_eq!((e.line, e.message.as_str()), (2, "column 'flag': '7': 7 is neither 0 nor 1"));
+        assert_eq!(
+            (e.line, e.message.as_str()),
+            (2, "column 'flag': '7': 7 is neither 0 nor 1")
+        );
         let e = rows("flag,other,x,y\n1,z,1,a\n").unwrap_err();
         assert_eq!(e.message, "column 'y': 'a': invalid float literal");
         let e = rows("flag,other,x,y\n2,z,1,a\n").unwrap_err();
@@ -335,7 +383,10 @@ mod tests {
         let e = rows("x,y,flag\n\n1,b,0\n").unwrap_err();
         assert_eq!(e.line, 3, "{e:?}");
         let e = rows("x,y,flag\n1,2\n").unwrap_err();
-        assert_eq!((e.line, e.message.as_str()), (2, "expected 3 fields, found 2"));
+        assert_eq!(
+            (e.line, e.message.as_str()),
+            (2, "expected 3 fields, found 2")
+        );
         let e = rows("x,flag\n1,1\n").unwrap_err();
         assert!(e.line == 1 && e.message.contains("no column 'y'"), "{e:?}");
         assert_eq!(rows("").unwrap_err().line, 1);

@@ -185,16 +185,25 @@ mod tests {
             ..sample()
         };
         let text = String::from_utf8(r.to_csv_line()).unwrap();
-        assert!(text.starts_with("7,123,-211,collision,1,0.0000001,0.001632221,492,"), "{text}");
+        assert!(
+            text.starts_with("7,123,-211,collision,1,0.0000001,0.001632221,492,"),
+            "{text}"
+        );
     }
 
     #[test]
     fn bad_rows_name_the_column() {
         let e = parse(b"1,2,3,crashed,0,,1,1,0\n").unwrap_err();
         assert_eq!(e.line, 2);
-        assert!(e.message.contains("'outcome'") && e.message.contains("crashed"), "{e:?}");
+        assert!(
+            e.message.contains("'outcome'") && e.message.contains("crashed"),
+            "{e:?}"
+        );
         let e = parse(b"1,two,3,goal,0,,1,1,0\n").unwrap_err();
-        assert_eq!(e.message, "column 'steps': 'two': invalid digit found in string");
+        assert_eq!(
+            e.message,
+            "column 'steps': 'two': invalid digit found in string"
+        );
         let e = parse(b"1,2,3,goal\n").unwrap_err();
         assert!(e.message.contains("expected 9 fields"), "{e:?}");
     }

@@ -104,6 +104,9 @@ mod tests {
         assert!(msg.contains("'x': 'a'"), "{msg}");
         assert_eq!(PathRecord::from_csv("x,y\n").unwrap_err().0, 1);
         let (line, msg) = PathRecord::from_csv("step,x,y,yaw,outcome\n0,0,0,0,lost\n").unwrap_err();
-        assert!(line == 2 && msg.contains("'outcome'") && msg.contains("lost"), "{msg}");
+        assert!(
+            line == 2 && msg.contains("'outcome'") && msg.contains("lost"),
+            "{msg}"
+        );
     }
 }

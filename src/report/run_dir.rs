@@ -199,7 +199,10 @@ impl RunDir {
             return Err(ReportError::Csv {
                 path: csv,
                 line: 1,
-                message: format!("the header is not '{}', the column order new rows are appended in", episode_header()),
+                message: format!(
+                    "the header is not '{}', the order new rows are written in",
+                    episode_header()
+                ),
             });
         }
         if let Some(ckpt) = checkpoint_episode {
@@ -327,7 +330,8 @@ impl RunDir {
     /// Rewrites `evals.csv` with `rows` (atomically): the trainer's list is
     /// the truth (it is checkpointed), so a resumed run writes it whole again.
     pub fn write_evals(&self, rows: &[EvalRow]) -> Result<(), ReportError> {
-        write_atomic(&self.root.join(EVALS), &csv_io::to_csv(Some(&EVALS_COLUMNS), rows))
+        let text = csv_io::to_csv(Some(&EVALS_COLUMNS), rows);
+        write_atomic(&self.root.join(EVALS), &text)
     }
 
     /// Writes `world_2d.json` (atomically).
