@@ -9,7 +9,12 @@ use crate::report::metrics::{path_length, smoothness, Smoothness, MIN_SEGMENT_M}
 use crate::rl::{Observation, Outcome, Policy, RlError};
 use serde::{Deserialize, Serialize};
 
-/// How a run towards a goal ended.
+/// How a run towards a goal ended. Not [`Outcome`]: a navigation run can
+/// also end because a new goal replaced it ([`NavOutcome::Preempted`]),
+/// which no training episode can. The other three mean what they mean in
+/// training ([`NavOutcome::as_training_outcome`]) and serialize to the same
+/// words; `Goal` uses the navigator's `goal_tolerance` (by default the
+/// model's `c_d`) and `Timeout` its `max_steps`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum NavOutcome {
@@ -35,8 +40,8 @@ impl NavOutcome {
         }
     }
 
-    /// The same end in the learner's and the report's terms (`None` for a
-    /// preempted run, which neither knows).
+    /// The same end as an [`Outcome`], the learner's and the report's type
+    /// (`None` for a preempted run, which neither knows).
     pub fn as_training_outcome(self) -> Option<Outcome> {
         match self {
             NavOutcome::Goal => Some(Outcome::Goal),

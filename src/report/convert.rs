@@ -1,7 +1,8 @@
-//! From the other layers' types to the report's: the one file that names
-//! `model` and `rl` types (plus [`WorldMap2d::from_task`]).
+//! From the other layers' types to the report's: the one file that converts
+//! `model` and `rl` types (plus [`WorldMap2d::from_task`]). The report
+//! shares [`crate::rl::Outcome`] itself, with no conversion.
 
-use super::episode::{EpisodeRecord, Outcome};
+use super::episode::EpisodeRow;
 use super::path_record::PathRecord;
 use super::run_dir::EvalRow;
 use super::world_map::{Obstacle2d, WorldMap2d};
@@ -22,25 +23,15 @@ impl From<&Footprint2d> for Obstacle2d {
     }
 }
 
-impl From<rl::Outcome> for Outcome {
-    fn from(o: rl::Outcome) -> Self {
-        match o {
-            rl::Outcome::Goal => Outcome::Goal,
-            rl::Outcome::Collision => Outcome::Collision,
-            rl::Outcome::Timeout => Outcome::Timeout,
-        }
-    }
-}
-
 /// `success_rate_rolling` is left at 0: [`super::RunDir::append_episode`]
 /// fills it in from the rows before.
-impl From<&rl::EpisodeRecord> for EpisodeRecord {
+impl From<&rl::EpisodeRecord> for EpisodeRow {
     fn from(r: &rl::EpisodeRecord) -> Self {
         Self {
             episode: r.episode,
             steps: r.steps,
             episode_return: r.total_reward,
-            outcome: r.outcome.into(),
+            outcome: r.outcome,
             epsilon: r.epsilon,
             mean_loss: r.mean_loss,
             wall_time_s: r.wall_time_s,
@@ -65,7 +56,7 @@ pub fn eval_rows(evals: &[rl::EvalPoint]) -> Vec<EvalRow> {
                 episode: e.episode,
                 runs: e.runs,
                 goals: e.goals,
-                outcome: e.outcome.into(),
+                outcome: e.outcome,
                 steps: e.steps,
                 episode_return: e.total_reward,
                 path_length_m: e.path_length_m,
@@ -81,7 +72,7 @@ impl From<&rl::EvalResult> for PathRecord {
     fn from(e: &rl::EvalResult) -> Self {
         Self {
             poses: e.path.clone(),
-            outcome: Some(e.outcome.into()),
+            outcome: Some(e.outcome),
         }
     }
 }
@@ -165,8 +156,11 @@ mod tests {
             path_length_m: 1.2,
             learn_steps: 99,
         };
-        let e = EpisodeRecord::from(&r);
-        assert_eq!((e.episode, e.steps, e.outcome), (3, 40, Outcome::Timeout));
+        let e = EpisodeRow::from(&r);
+        assert_eq!(
+            (e.episode, e.steps, e.outcome),
+            (3, 40, rl::Outcome::Timeout)
+        );
         assert_eq!((e.episode_return, e.mean_loss), (-12.5, Some(0.25)));
         let ev = rl::EvalResult {
             outcome: rl::Outcome::Goal,
@@ -177,7 +171,7 @@ mod tests {
         };
         let pr = PathRecord::from(&ev);
         assert_eq!(pr.steps(), 1);
-        assert_eq!(pr.outcome, Some(Outcome::Goal));
+        assert_eq!(pr.outcome, Some(rl::Outcome::Goal));
     }
 
     #[test]

@@ -5,63 +5,17 @@
 //! bit-identical values.
 
 use super::csv_io::{self, display, display_opt};
+use crate::rl::Outcome;
 use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
 
-/// How an episode ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    /// Distance to the goal fell below the goal threshold (`c_d`).
-    Goal,
-    /// The collision test fired (minimum laser range below `c_o`, or contact).
-    Collision,
-    /// The step limit (400 in the paper) was reached.
-    Timeout,
-}
-
-impl Outcome {
-    /// The word used in CSV files and logs.
-    pub const fn as_str(self) -> &'static str {
-        match self {
-            Self::Goal => "goal",
-            Self::Collision => "collision",
-            Self::Timeout => "timeout",
-        }
-    }
-
-    /// `true` for [`Outcome::Goal`].
-    pub const fn is_success(self) -> bool {
-        matches!(self, Self::Goal)
-    }
-}
-
-impl fmt::Display for Outcome {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl FromStr for Outcome {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim() {
-            "goal" => Ok(Self::Goal),
-            "collision" => Ok(Self::Collision),
-            "timeout" => Ok(Self::Timeout),
-            other => Err(format!(
-                "outcome '{other}' is not one of goal, collision, timeout"
-            )),
-        }
-    }
-}
-
-/// One CSV row: the trainer's per-episode record plus the rolling success
-/// rate, which [`crate::report::RunDir::append_episode`] fills in. Its serde
-/// form is the CSV row (columns [`EPISODE_COLUMNS`], floats as `Display`).
+/// One row of `episodes.csv`: the columns of the trainer's
+/// [`crate::rl::EpisodeRecord`] that the file keeps (not its
+/// `path_length_m`, `learn_steps`) plus the run's rolling success rate,
+/// which [`crate::report::RunDir::append_episode`] fills in. What the report
+/// reads back, so a type of its own. Its serde form is the CSV row (columns
+/// [`EPISODE_COLUMNS`], floats as `Display`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EpisodeRecord {
+pub struct EpisodeRow {
     /// Episode number as the trainer counts it (the paper's "round"); rows
     /// are strictly increasing.
     pub episode: u32,
@@ -109,7 +63,7 @@ pub fn episode_header() -> String {
     EPISODE_COLUMNS.join(",")
 }
 
-impl EpisodeRecord {
+impl EpisodeRow {
     /// The row as one CSV line, terminated by `\n`.
     pub fn to_csv_line(&self) -> Vec<u8> {
         csv_io::to_csv(None, [self])
@@ -120,8 +74,8 @@ impl EpisodeRecord {
 mod tests {
     use super::*;
 
-    fn sample() -> EpisodeRecord {
-        EpisodeRecord {
+    fn sample() -> EpisodeRow {
+        EpisodeRow {
             episode: 7,
             steps: 123,
             episode_return: -0.1 + 0.2,
@@ -135,7 +89,7 @@ mod tests {
     }
 
     /// One line under the header, read back.
-    fn parse(line: &[u8]) -> Result<EpisodeRecord, csv_io::CsvError> {
+    fn parse(line: &[u8]) -> Result<EpisodeRow, csv_io::CsvError> {
         let text = [format!("{}\n", episode_header()).as_bytes(), line].concat();
         let mut rows = csv_io::CsvRows::new(&text, &EPISODE_COLUMNS)?;
         assert!(rows.next_row()?);
@@ -165,7 +119,7 @@ mod tests {
 
     #[test]
     fn missing_loss_is_an_empty_field() {
-        let r = EpisodeRecord {
+        let r = EpisodeRow {
             mean_loss: None,
             ..sample()
         };
@@ -177,7 +131,7 @@ mod tests {
 
     #[test]
     fn small_and_whole_floats_keep_their_display_form() {
-        let r = EpisodeRecord {
+        let r = EpisodeRow {
             episode_return: -211.0,
             epsilon: 1.0,
             mean_loss: Some(1e-7),

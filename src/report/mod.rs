@@ -17,7 +17,9 @@ pub mod summary;
 pub mod table;
 pub mod world_map;
 
-pub use episode::{EpisodeRecord, Outcome, EPISODE_COLUMNS};
+pub use episode::{EpisodeRow, EPISODE_COLUMNS};
+/// The learner's [`crate::rl::Outcome`], the one type for how an episode ended.
+pub use crate::rl::Outcome;
 pub use error::ReportError;
 pub use figures::{write_figures, FigureOptions};
 pub use metrics::{ConvergenceOptions, MeanSd, Smoothness};

@@ -1,8 +1,8 @@
 //! A driven path (the greedy evaluation of a trained model), as poses.
 
 use super::csv_io::{self, display, CsvError, CsvRows};
-use super::episode::Outcome;
 use crate::model::Pose2;
+use crate::rl::Outcome;
 use serde::{Deserialize, Serialize};
 
 /// The poses of one evaluation episode: the start pose first, then one pose

@@ -1,7 +1,7 @@
 //! A run directory read back whole: the input of figures and tables, and
 //! [`finish_run`], what the trainer calls at the end of a run.
 
-use super::episode::EpisodeRecord;
+use super::episode::EpisodeRow;
 use super::error::ReportError;
 use super::figures::{write_figures, FigureOptions};
 use super::metrics::ConvergenceOptions;
@@ -33,7 +33,7 @@ pub struct ReportOptions {
 pub struct LoadedRun {
     pub root: PathBuf,
     pub summary: RunSummary,
-    pub episodes: Vec<EpisodeRecord>,
+    pub episodes: Vec<EpisodeRow>,
     pub eval: Option<PathRecord>,
     pub world: Option<WorldMap2d>,
     /// The lower bound planned over `world`, when it could be.
@@ -132,9 +132,9 @@ pub fn finish_run(
 mod tests {
     use super::*;
     use crate::model::Pose2;
-    use crate::report::episode::Outcome;
     use crate::report::run_dir::{test_dir, RunDir};
     use crate::report::world_map::Obstacle2d;
+    use crate::rl::Outcome;
 
     /// A small finished run written through the public API.
     fn make_run(root: &Path, algorithm: &str, seed: u64, detour: f64) {
@@ -147,7 +147,7 @@ mod tests {
             } else {
                 Outcome::Collision
             };
-            run.append_episode(EpisodeRecord {
+            run.append_episode(EpisodeRow {
                 episode: e,
                 steps: 120,
                 episode_return: if outcome.is_success() { 100.0 } else { -100.0 } + seed as f64,

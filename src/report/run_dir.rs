@@ -22,11 +22,12 @@
 //! a row, which resume reports as [`ReportError::MissingRows`].
 
 use super::csv_io::{self, display, CsvError, CsvRows};
-use super::episode::{episode_header, EpisodeRecord, EPISODE_COLUMNS};
+use super::episode::{episode_header, EpisodeRow, EPISODE_COLUMNS};
 use super::error::ReportError;
 use super::path_record::PathRecord;
 use super::summary::RunSummary;
 use super::world_map::WorldMap2d;
+use crate::rl::Outcome;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::fs::{self, File, OpenOptions};
@@ -95,7 +96,7 @@ pub struct EvalRow {
     pub runs: u32,
     pub goals: u32,
     /// `goal` when every run reached it, else the first other outcome.
-    pub outcome: super::episode::Outcome,
+    pub outcome: Outcome,
     /// Means over the runs.
     #[serde(serialize_with = "display")]
     pub steps: f64,
@@ -243,7 +244,7 @@ impl RunDir {
     /// Appends one row and flushes it. Fills `success_rate_rolling` from the
     /// outcomes so far (window [`RunDirOptions::rolling_window`]) and returns
     /// the row as written. The episode number must exceed the last one.
-    pub fn append_episode(&mut self, mut rec: EpisodeRecord) -> Result<EpisodeRecord, ReportError> {
+    pub fn append_episode(&mut self, mut rec: EpisodeRow) -> Result<EpisodeRow, ReportError> {
         let csv = self.episodes_csv();
         if let Some(prev) = self.last_episode {
             if rec.episode <= prev {
@@ -352,7 +353,7 @@ impl RunFiles {
         Self { root: root.into() }
     }
     /// All complete rows (a torn last line is skipped).
-    pub fn episodes(&self) -> Result<Vec<EpisodeRecord>, ReportError> {
+    pub fn episodes(&self) -> Result<Vec<EpisodeRow>, ReportError> {
         read_episodes(&self.root.join(EPISODES))
     }
     /// `config.yaml` as a generic YAML value.
@@ -395,13 +396,13 @@ impl RunFiles {
 /// Reads every complete row of an `episodes.csv`, by column name; a torn
 /// last line (no newline) is skipped, any other bad line is an error naming
 /// it.
-pub fn read_episodes(path: &Path) -> Result<Vec<EpisodeRecord>, ReportError> {
+pub fn read_episodes(path: &Path) -> Result<Vec<EpisodeRow>, ReportError> {
     let bytes = fs::read(path).map_err(|e| ReportError::io(path, e))?;
     scan_rows(path, &bytes, Some(u32::MAX)).map(|s| s.rows)
 }
 
 struct Scan {
-    rows: Vec<EpisodeRecord>,
+    rows: Vec<EpisodeRow>,
     /// Bytes of the file to keep (header + kept rows).
     keep_bytes: usize,
     /// The header is [`EPISODE_COLUMNS`] in that order (rows can be appended).
@@ -428,7 +429,7 @@ fn scan_rows(path: &Path, bytes: &[u8], cut: Option<u32>) -> Result<Scan, Report
     }
     let mut reader = CsvRows::new(&bytes[..whole], &EPISODE_COLUMNS).map_err(csv_err)?;
     let standard_header = reader.header().iter().eq(EPISODE_COLUMNS);
-    let mut rows: Vec<EpisodeRecord> = Vec::new();
+    let mut rows: Vec<EpisodeRow> = Vec::new();
     let mut keep = reader.end_byte();
     loop {
         // Everything after the checkpointed row is dropped unread.
@@ -439,7 +440,7 @@ fn scan_rows(path: &Path, bytes: &[u8], cut: Option<u32>) -> Result<Scan, Report
         if reached || !reader.next_row().map_err(csv_err)? {
             break;
         }
-        let rec: EpisodeRecord = reader.parse().map_err(csv_err)?;
+        let rec: EpisodeRow = reader.parse().map_err(csv_err)?;
         if let Some(prev) = rows.last() {
             if rec.episode <= prev.episode {
                 return Err(ReportError::EpisodeOrder {
@@ -548,10 +549,9 @@ impl Drop for TestDir {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::episode::Outcome;
 
-    fn ep(episode: u32, outcome: Outcome) -> EpisodeRecord {
-        EpisodeRecord {
+    fn ep(episode: u32, outcome: Outcome) -> EpisodeRow {
+        EpisodeRow {
             episode,
             steps: 100 + episode,
             episode_return: episode as f64 * 0.5 - 3.0,

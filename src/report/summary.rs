@@ -1,11 +1,12 @@
 //! `RUN/summary.json`: the numbers of one run.
 
-use super::episode::{EpisodeRecord, Outcome};
+use super::episode::EpisodeRow;
 use super::metrics::{
     convergence_index, lowest_window_from, smoothness, success_rate_last, ConvergenceOptions, MIN_SEGMENT_M,
 };
 use super::path_record::PathRecord;
 use super::shortest_path::ShortestPath;
+use crate::rl::Outcome;
 use serde::{Deserialize, Serialize};
 
 /// Episodes in the summary's success rate and mean return (the issue's
@@ -156,7 +157,7 @@ impl RunSummary {
     /// Computes every field from the run's records.
     pub fn compute(
         meta: RunMeta,
-        episodes: &[EpisodeRecord],
+        episodes: &[EpisodeRow],
         convergence: ConvergenceOptions,
         eval: Option<&PathRecord>,
         bound: Option<&ShortestPath>,
@@ -242,8 +243,8 @@ mod tests {
     use super::*;
     use crate::model::Pose2;
 
-    fn ep(episode: u32, outcome: Outcome, ret: f64) -> EpisodeRecord {
-        EpisodeRecord {
+    fn ep(episode: u32, outcome: Outcome, ret: f64) -> EpisodeRow {
+        EpisodeRow {
             episode,
             steps: 10,
             episode_return: ret,
@@ -259,7 +260,7 @@ mod tests {
     #[test]
     fn compute_by_hand() {
         // 60 episodes numbered from 1: failures up to 30, then successes
-        let eps: Vec<EpisodeRecord> = (1..=60)
+        let eps: Vec<EpisodeRow> = (1..=60)
             .map(|i| {
                 if i > 30 {
                     ep(i, Outcome::Goal, 10.0)

@@ -299,8 +299,8 @@ pub fn ablation_table(rows: &[AblationRow<'_>]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::episode::Outcome;
     use crate::report::summary::{BoundSummary, GreedySummary, RunMeta};
+    use crate::rl::Outcome;
 
     fn run(
         world: &str,

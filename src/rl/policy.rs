@@ -4,7 +4,7 @@ use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::Observation;
 use super::network::{QNetwork, SingleScratch};
-use super::reward::Outcome;
+use super::outcome::Outcome;
 use super::state::Features;
 use super::task::TaskLogic;
 use super::RlError;

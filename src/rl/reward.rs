@@ -1,4 +1,5 @@
-//! Rewards and episode outcomes: the paper's Eq. 5 and the sparse baseline.
+//! Rewards and the end of an episode ([`Outcome`]): the paper's Eq. 5 and
+//! the sparse baseline.
 //!
 //! The paper gives no numbers (only that C and r_goal are positive integers
 //! and r_collide a negative one). Chosen here, all in `config/agent.yaml`:
@@ -22,6 +23,7 @@
 //! - `scale = 0.005`: rewards are multiplied by this before learning (see the
 //!   field).
 
+use super::outcome::Outcome;
 use super::state::Features;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
@@ -147,30 +149,6 @@ impl Default for RewardConfig {
             scale: 0.005,
             shaping: Shaping::None,
             shaping_weight: 10.0,
-        }
-    }
-}
-
-/// How an episode ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    /// Reached the goal (terminal).
-    Goal,
-    /// Hit an obstacle (terminal).
-    Collision,
-    /// Ran out of steps. A truncation, not a terminal state: the transition
-    /// still bootstraps from the next state.
-    Timeout,
-}
-
-impl Outcome {
-    /// `goal`, `collision` or `timeout`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Outcome::Goal => "goal",
-            Outcome::Collision => "collision",
-            Outcome::Timeout => "timeout",
         }
     }
 }

@@ -6,7 +6,8 @@
 use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::RobotEnv;
-use super::reward::{Outcome, Shaping};
+use super::outcome::Outcome;
+use super::reward::Shaping;
 use super::task::{Task, TaskLogic};
 use super::RlError;
 use super::network::QNetwork;
@@ -72,7 +73,10 @@ impl TrainerConfig {
     }
 }
 
-/// One finished training episode (one CSV row of the run directory).
+/// One finished training episode, as the trainer records it (and its
+/// checkpoints keep). Its row in the run directory's `episodes.csv` is a
+/// `report::EpisodeRow`: these columns but `path_length_m` and
+/// `learn_steps`, plus the run's rolling success rate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
     /// Episode number, from 0.

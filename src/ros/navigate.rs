@@ -44,7 +44,7 @@ use crate::nav::{
     check_result_file, load_policy, NavResult, NavStep, NavigateParams, Navigator, NavigatorConfig,
     PairQuality, Pairing, ScanData, StampedPose,
 };
-use crate::report::{self, PathRecord};
+use crate::report::PathRecord;
 use crate::rl::Observation;
 use rosrust_msg::geometry_msgs::{PoseStamped, Twist};
 use rosrust_msg::nav_msgs::{Odometry, Path as PathMsg};
@@ -605,11 +605,7 @@ fn write_result(file: &Path, json: &str, report: &NavReport, path: &[(Pose2, f64
     std::fs::write(file, format!("{json}\n")).map_err(|e| io(file, e))?;
     let record = PathRecord {
         poses: path.iter().map(|(p, _)| *p).collect(),
-        outcome: report.result.outcome.as_training_outcome().map(|o| match o {
-            crate::rl::Outcome::Goal => report::Outcome::Goal,
-            crate::rl::Outcome::Collision => report::Outcome::Collision,
-            crate::rl::Outcome::Timeout => report::Outcome::Timeout,
-        }),
+        outcome: report.result.outcome.as_training_outcome(),
     };
     let csv = NavigateParams::path_file_for(file);
     std::fs::write(&csv, record.to_csv()).map_err(|e| io(&csv, e))

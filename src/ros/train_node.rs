@@ -259,7 +259,7 @@ pub fn run() -> anyhow::Result<()> {
                 }
             };
             let row = run
-                .append_episode(report::EpisodeRecord::from(r))
+                .append_episode(report::EpisodeRow::from(r))
                 .map_err(|e| RlError::Callback { episode: r.episode, message: e.to_string() })?;
             rosrust::ros_info!(
                 "episode {:>4}/{}: {:>3} steps, return {:>8.1}, {:<9}, eps {:.3}, success(50) {:>5.1}%, {:>6.0} steps/s",
