@@ -59,4 +59,4 @@ pub use schedule::EpsilonSchedule;
 pub use sim_env::{SimEnv, SimEnvConfig};
 pub use state::{StateBuilder, StateConfig};
 pub use task::{Task, TaskLogic};
-pub use trainer::{shaping_field, EpisodeRecord, EvalPoint, EvalResult, Progress, RunSummary, Trainer, TrainerConfig};
+pub use trainer::{shaping_field, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd, Trainer, TrainerConfig};

@@ -171,9 +171,10 @@ pub enum Progress<'a> {
     Eval { point: &'a EvalPoint, best: bool },
 }
 
-/// What [`Trainer::run`] did.
+/// How a call of [`Trainer::run`] ended (not a run's summary of results:
+/// that is `report::RunSummary`, `summary.json`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RunSummary {
+pub struct RunEnd {
     /// Episodes finished in this call.
     pub episodes_run: u32,
     /// `true` when the stop flag ended the run early.
@@ -413,13 +414,13 @@ impl Trainer {
         episodes: u32,
         on_progress: &mut dyn FnMut(Progress<'_>) -> Result<(), RlError>,
         stop: Option<&AtomicBool>,
-    ) -> Result<RunSummary, RlError> {
+    ) -> Result<RunEnd, RlError> {
         let mut run = 0;
         let stopped = |s: Option<&AtomicBool>| s.is_some_and(|f| f.load(Ordering::Relaxed));
         loop {
             if self.eval_due(episodes) {
                 if stopped(stop) {
-                    return Ok(RunSummary { episodes_run: run, stopped: true });
+                    return Ok(RunEnd { episodes_run: run, stopped: true });
                 }
                 let best = self.periodic_eval(env)?;
                 let point = self.evals.last().expect("just pushed").clone();
@@ -432,10 +433,10 @@ impl Trainer {
                 break;
             }
             if stopped(stop) {
-                return Ok(RunSummary { episodes_run: run, stopped: true });
+                return Ok(RunEnd { episodes_run: run, stopped: true });
             }
             let Some(rec) = self.run_episode_inner(env, stop)? else {
-                return Ok(RunSummary { episodes_run: run, stopped: true });
+                return Ok(RunEnd { episodes_run: run, stopped: true });
             };
             run += 1;
             on_progress(Progress::Episode(&rec))?;
@@ -447,7 +448,7 @@ impl Trainer {
                 }
             }
         }
-        Ok(RunSummary { episodes_run: run, stopped: false })
+        Ok(RunEnd { episodes_run: run, stopped: false })
     }
 
     /// Runs one training episode and records it.
@@ -965,7 +966,7 @@ mod tests {
                 Ok(())
             }, Some(&stop))
             .unwrap();
-        assert_eq!(s, RunSummary { episodes_run: 2, stopped: true });
+        assert_eq!(s, RunEnd { episodes_run: 2, stopped: true });
         assert_eq!(tr.episodes_done(), 2);
         assert_eq!(tr.agent().counters().episodes, 2);
         // A failing callback stops the run with its error.
