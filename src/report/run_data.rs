@@ -1,7 +1,7 @@
 //! A run directory read back whole: the input of figures, tables and
 //! [`finish_run`](super::finish_run).
 
-use super::episode::EpisodeRecord;
+use super::episode::EpisodeRow;
 use super::error::ReportError;
 use super::options::ReportOptions;
 use super::path_record::PathRecord;
@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 pub struct LoadedRun {
     pub root: PathBuf,
     pub summary: RunSummary,
-    pub episodes: Vec<EpisodeRecord>,
+    pub episodes: Vec<EpisodeRow>,
     pub eval: Option<PathRecord>,
     pub world: Option<WorldMap2d>,
     /// The lower bound planned over `world`, when it could be.
@@ -105,9 +105,9 @@ mod tests {
     use super::*;
     use crate::report::{finish_run, write_figures};
     use crate::model::Pose2;
-    use crate::report::episode::Outcome;
     use crate::report::run_dir::{test_dir, RunDir};
     use crate::report::world_map::Obstacle2d;
+    use crate::rl::Outcome;
 
     /// A small finished run written through the public API.
     fn make_run(root: &Path, algorithm: &str, seed: u64, detour: f64) {
@@ -120,7 +120,7 @@ mod tests {
             } else {
                 Outcome::Collision
             };
-            run.append_episode(EpisodeRecord {
+            run.append_episode(EpisodeRow {
                 episode: e,
                 steps: 120,
                 episode_return: if outcome.is_success() { 100.0 } else { -100.0 } + seed as f64,

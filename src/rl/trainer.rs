@@ -6,7 +6,8 @@
 use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::RobotEnv;
-use super::reward::{Outcome, Shaping};
+use super::outcome::Outcome;
+use super::reward::Shaping;
 use super::task::{Task, TaskLogic};
 use super::RlError;
 use super::network::QNetwork;
@@ -17,7 +18,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// One finished training episode (one CSV row of the run directory).
+/// One finished training episode, as the trainer records it (and its
+/// checkpoints keep). Its row in the run directory's `episodes.csv` is a
+/// `report::EpisodeRow`: these columns but `path_length_m` and
+/// `learn_steps`, plus the run's rolling success rate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
     /// Episode number, from 0.
@@ -112,9 +116,10 @@ pub enum Progress<'a> {
     Eval { point: &'a EvalPoint, best: bool },
 }
 
-/// What [`Trainer::run`] did.
+/// How a call of [`Trainer::run`] ended (not a run's summary of results:
+/// that is `report::RunSummary`, `summary.json`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RunSummary {
+pub struct RunEnd {
     /// Episodes finished in this call.
     pub episodes_run: u32,
     /// `true` when the stop flag ended the run early.
@@ -354,13 +359,13 @@ impl Trainer {
         episodes: u32,
         on_progress: &mut dyn FnMut(Progress<'_>) -> Result<(), RlError>,
         stop: Option<&AtomicBool>,
-    ) -> Result<RunSummary, RlError> {
+    ) -> Result<RunEnd, RlError> {
         let mut run = 0;
         let stopped = |s: Option<&AtomicBool>| s.is_some_and(|f| f.load(Ordering::Relaxed));
         loop {
             if self.eval_due(episodes) {
                 if stopped(stop) {
-                    return Ok(RunSummary { episodes_run: run, stopped: true });
+                    return Ok(RunEnd { episodes_run: run, stopped: true });
                 }
                 let best = self.periodic_eval(env)?;
                 let point = self.evals.last().expect("just pushed").clone();
@@ -373,10 +378,10 @@ impl Trainer {
                 break;
             }
             if stopped(stop) {
-                return Ok(RunSummary { episodes_run: run, stopped: true });
+                return Ok(RunEnd { episodes_run: run, stopped: true });
             }
             let Some(rec) = self.run_episode_inner(env, stop)? else {
-                return Ok(RunSummary { episodes_run: run, stopped: true });
+                return Ok(RunEnd { episodes_run: run, stopped: true });
             };
             run += 1;
             on_progress(Progress::Episode(&rec))?;
@@ -388,7 +393,7 @@ impl Trainer {
                 }
             }
         }
-        Ok(RunSummary { episodes_run: run, stopped: false })
+        Ok(RunEnd { episodes_run: run, stopped: false })
     }
 
     /// Runs one training episode and records it.
@@ -906,7 +911,7 @@ mod tests {
                 Ok(())
             }, Some(&stop))
             .unwrap();
-        assert_eq!(s, RunSummary { episodes_run: 2, stopped: true });
+        assert_eq!(s, RunEnd { episodes_run: 2, stopped: true });
         assert_eq!(tr.episodes_done(), 2);
         assert_eq!(tr.agent().counters().episodes, 2);
         // A failing callback stops the run with its error.
