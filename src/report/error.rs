@@ -20,18 +20,14 @@ pub enum ReportError {
         line: usize,
         message: String,
     },
-    #[error("{path}: {source}")]
-    Json {
-        path: PathBuf,
-        #[source]
-        source: serde_json::Error,
-    },
-    #[error("{path}: {source}")]
-    Yaml {
-        path: PathBuf,
-        #[source]
-        source: serde_yaml_ng::Error,
-    },
+    /// A JSON file that did not parse (or a value that did not serialise);
+    /// `message` is the parser's, through [`crate::input_file::parse_error`],
+    /// so it never quotes the file.
+    #[error("{path}: {message}")]
+    Json { path: PathBuf, message: String },
+    /// The same for YAML.
+    #[error("{path}: {message}")]
+    Yaml { path: PathBuf, message: String },
     #[error(
         "{path}: already holds {rows} episode rows; resume the run or choose another run directory"
     )]

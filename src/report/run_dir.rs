@@ -163,9 +163,9 @@ impl RunDir {
                 return Err(ReportError::RunExists { path: csv, rows });
             }
         }
-        let yaml = serde_yaml_ng::to_string(config).map_err(|source| ReportError::Yaml {
+        let yaml = serde_yaml_ng::to_string(config).map_err(|e| ReportError::Yaml {
             path: root.join(CONFIG),
-            source,
+            message: crate::input_file::parse_error(&e.to_string()),
         })?;
         write_atomic(&root.join(CONFIG), yaml.as_bytes())?;
         write_atomic(&csv, format!("{}\n", episode_header()).as_bytes())?;
@@ -360,7 +360,8 @@ impl RunFiles {
     pub fn config(&self) -> Result<serde_yaml_ng::Value, ReportError> {
         let p = self.root.join(CONFIG);
         let text = fs::read_to_string(&p).map_err(|e| ReportError::io(&p, e))?;
-        serde_yaml_ng::from_str(&text).map_err(|source| ReportError::Yaml { path: p, source })
+        serde_yaml_ng::from_str(&text)
+            .map_err(|e| ReportError::Yaml { path: p, message: crate::input_file::parse_error(&e.to_string()) })
     }
     /// `eval_path.csv`, `None` when the file does not exist.
     pub fn eval_path(&self) -> Result<Option<PathRecord>, ReportError> {
@@ -487,9 +488,9 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReportError>
 }
 
 pub(crate) fn write_json(path: &Path, value: &impl Serialize) -> Result<(), ReportError> {
-    let text = serde_json::to_string_pretty(value).map_err(|source| ReportError::Json {
+    let text = serde_json::to_string_pretty(value).map_err(|e| ReportError::Json {
         path: path.to_path_buf(),
-        source,
+        message: crate::input_file::parse_error(&e.to_string()),
     })?;
     write_atomic(path, format!("{text}\n").as_bytes())
 }
@@ -501,9 +502,9 @@ pub(crate) fn read_json_opt<T: DeserializeOwned>(path: &Path) -> Result<Option<T
     let text = fs::read_to_string(path).map_err(|e| ReportError::io(path, e))?;
     serde_json::from_str(&text)
         .map(Some)
-        .map_err(|source| ReportError::Json {
+        .map_err(|e| ReportError::Json {
             path: path.to_path_buf(),
-            source,
+            message: crate::input_file::parse_error(&e.to_string()),
         })
 }
 
@@ -569,6 +570,20 @@ mod tests {
             Outcome::Collision
         } else {
             Outcome::Goal
+        }
+    }
+
+    #[test]
+    fn broken_run_files_are_named_but_never_quoted() {
+        let d = test_dir("quoted");
+        fs::write(d.join(SUMMARY), "{\"episodes\": \"hunter2-secret\"}\n").unwrap();
+        fs::write(d.join(CONFIG), "hunter2:19000: 1\nhunter2:19000: 2\n").unwrap();
+        let files = RunFiles::new(d.to_path_buf());
+        for e in [files.summary().unwrap_err(), files.config().unwrap_err()] {
+            // `{:#}` is how the binaries print an error with its causes.
+            let shown = format!("{:#}", anyhow::Error::from(e));
+            assert!(!shown.contains("hunter2") && !shown.contains("19000"), "{shown}");
+            assert!(shown.contains(&d.display().to_string()), "{shown}");
         }
     }
 
