@@ -71,16 +71,16 @@ print("x:=%s y:=%s yaw:=%s" % tuple(t["start"][:3]))' "$here/config/tasks.yaml" 
       algorithm:="$a" seed:="$s" run_dir:="$dir" ${episodes:+episodes:=$episodes} ${config:+config:=$config} ${reward:+reward:=$reward} \
       > "$dir.log" 2>&1
   else
-    "$bin/pd_train_sim" train --out "$dir" --task "$w" --algorithm "$a" --seed "$s" \
+    # No checkpoints: a half-finished run starts again (a resumed run would
+    # draw other laser noise than an uninterrupted one), and they cost time.
+    "$bin/pd_train_sim" train --out "$dir" --task "$w" --algorithm "$a" --seed "$s" --checkpoints false \
       ${episodes:+--episodes $episodes} ${config:+--config $config} ${reward:+--reward $reward} > "$dir.log" 2>&1
   fi
   [ -f "$dir/summary.json" ] || { echo "experiment: $w $a seed $s FAILED, see $dir.log" >&2; return 1; }
+  # The run's own summary lines (the same for train_node and pd_train_sim).
   local last
-  if $ros; then
-    last="$(grep -a 'train_node: greedy run' "$dir.log" | tail -1 | sed 's/.*train_node: //')"
-  else
-    last="$(tail -1 "$dir.log")"
-  fi
+  last="$(grep -a 'success over the last' "$dir.log" | tail -1 | sed 's/.*success over/success over/')"
+  last="$last; $(grep -a 'greedy run:' "$dir.log" | tail -1 | sed 's/.*greedy run:/greedy run:/')"
   echo "experiment: $w $a seed $s: ${last:0:160} ($((SECONDS - t0)) s)"
 }
 export -f run_one

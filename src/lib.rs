@@ -3,7 +3,8 @@
 //! Layers (see docs/architecture.md): `bullet` (the only C++), `model`
 //! (description files, the package folder), `sim` (the simulator), `rl`
 //! (the learner), `report` (run directories, metrics, plots), `nav`
-//! (driving a trained model to a goal) and `ros` (everything rosrust).
+//! (driving a trained model to a goal), `train` (one training run: run
+//! directory, trainer, kept network, summary) and `ros` (everything rosrust).
 pub mod bullet;
 pub mod cli_doc;
 pub mod cli_log;
@@ -14,3 +15,4 @@ pub mod report;
 pub mod rl;
 pub mod ros;
 pub mod sim;
+pub mod train;

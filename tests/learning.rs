@@ -30,6 +30,7 @@ fn train(seed: u64, out: &Path) -> serde_json::Value {
     let status = Command::new(env!("CARGO_BIN_EXE_pd_train_sim"))
         .current_dir(package_root())
         .args(["train", "--task", "discrete", "--algorithm", "pro_dueling", "--seed", &seed.to_string()])
+        .args(["--checkpoints", "false"])
         .arg("--config")
         .arg(package_root().join("config/agent.yaml"))
         .arg("--out")

@@ -9,6 +9,7 @@
 //! pd_train_sim train --out DIR [--task mixed1] [--tasks FILE] [--episodes N] [--seed S]
 //!                    [--sim-seed S] [--algorithm pro_dueling|dqn|dueling|per]
 //!                    [--reward paper|sparse] [--config FILE] [--overwrite [true|false]]
+//!                    [--resume [true|false]] [--checkpoints [true|false]]
 //!                    [--random-tasks NAME,NAME...] [--validate-every N [--validate-tasks 30]]
 //! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--tasks FILE] [--world NAME]
 //!                    [--start X,Y,YAW] [--goal X,Y] [--spawn-after 10] [--max-steps 1000]
@@ -51,9 +52,11 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{ArgAction, Args, Parser, Subcommand};
 use pro_dueling::model::{self, ModelSearchPath, Pose2, TaskSpec};
-use pro_dueling::report::{self, PathRecord, RunDir};
+use pro_dueling::report::{self, PathRecord};
 use pro_dueling::rl::sim_env::{SimEnv, SimEnvConfig};
-use pro_dueling::rl::{Algorithm, EnvError, Observation, RewardKind, RlConfig, RobotEnv, Task, Trainer};
+use pro_dueling::rl::{Algorithm, EnvError, Observation, RewardKind, RobotEnv};
+use pro_dueling::train::{self, Console, Overrides, RunPlan, TrainingRun};
+use std::sync::atomic::AtomicBool;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use pro_dueling::nav::{load_policy, NavOutcome, NavStep, Navigator, NavigatorConfig};
@@ -121,6 +124,12 @@ struct TrainArgs {
     /// Start again in a DIR that holds a run or other files (`--overwrite` or `--overwrite true`)
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_value_t = false, default_missing_value = "true", action = ArgAction::Set)]
     overwrite: bool,
+    /// Continue the run in DIR from its checkpoint (a fresh run when it has none)
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_value_t = false, default_missing_value = "true", action = ArgAction::Set)]
+    resume: bool,
+    /// Write DIR/checkpoints/checkpoint.safetensors every trainer.checkpoint_every episodes, for --resume
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_value_t = true, default_missing_value = "true", action = ArgAction::Set)]
+    checkpoints: bool,
     /// Train on random starts and goals in these tasks' (or worlds/) maps, e.g. discrete,u_shape,mixed1,mixed2,empty [default: the task only]
     #[arg(long, value_name = "NAME,NAME...", value_delimiter = ',')]
     random_tasks: Option<Vec<String>>,
@@ -413,30 +422,34 @@ fn arena(name: &str, seed: u64) -> Result<Arena> {
     Ok(Arena { name: name.to_string(), env, bounds: b })
 }
 
+/// What `config.yaml` records of the environment of a `pd_train_sim` run.
+#[derive(Debug, serde::Serialize)]
+struct InProcess<'a> {
+    /// The in-process simulator (`rl::SimEnv`), not ROS.
+    in_process: bool,
+    sim_seed: u64,
+    sim_env: SimEnvConfig,
+    random_tasks: Option<&'a [String]>,
+}
+
 fn train(a: &TrainArgs) -> Result<()> {
     let out = &a.out;
     let spec = task(&a.task, a.tasks.as_deref())?;
     let config_path = a.config.clone().unwrap_or_else(|| root().join("config/agent.yaml"));
-    let mut cfg = RlConfig::load(&config_path)?;
-    let seed = a.seed.unwrap_or(cfg.agent.seed);
-    cfg.agent.seed = seed;
+    let over = Overrides { algorithm: a.algorithm, reward: a.reward, seed: a.seed, episodes: a.episodes };
+    let (mut cfg, episodes) = train::resolve_config(&config_path, &over, &spec)?;
+    let seed = cfg.agent.seed;
     // The simulator's seed (laser noise) is the learner's unless given, as
     // train.launch does with its one `seed` argument.
     let sim_seed = a.sim_seed.unwrap_or(seed);
-    if let Some(algorithm) = a.algorithm {
-        cfg.agent.algorithm = algorithm;
-    }
-    if let Some(kind) = a.reward {
-        cfg.reward.kind = Some(kind);
-    }
     if a.random_tasks.is_some() {
         // Greedy runs of the fixed task mean nothing on random tasks;
         // --validate-every does the model selection there.
         cfg.trainer.eval_every = 0;
+        if cfg.reward.shaping != pro_dueling::rl::Shaping::None {
+            bail!("reward.shaping needs one task's map; it does not work with --random-tasks");
+        }
     }
-    let cfg = cfg.resolved();
-    let episodes = a.episodes.unwrap_or(spec.episodes.max(1));
-    let t = Task { start: spec.start_pose(), goal: spec.goal, max_steps: cfg.trainer.max_steps };
     let (validate_every, validate_tasks) = (a.validate_every, a.validate_tasks);
     let arenas = |seed: u64| -> Result<Option<Vec<Arena>>> {
         match &a.random_tasks {
@@ -463,45 +476,35 @@ fn train(a: &TrainArgs) -> Result<()> {
             Some(v)
         }
     };
-    let mut trainer = Trainer::new(cfg.clone(), t)?;
-    if cfg.reward.shaping != pro_dueling::rl::Shaping::None {
-        if a.random_tasks.is_some() {
-            bail!("reward.shaping needs one task's map; it does not work with --random-tasks");
-        }
-        let search = ModelSearchPath::from_env(root());
-        let world = model::load_world(&spec.world_path(root()), &search)?;
-        let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
-        trainer.set_shaping_field(pro_dueling::rl::shaping_field(&cfg, &world, spec.goal, robot.footprint_radius()));
+    if validation.is_some() && a.resume {
+        bail!("--resume does not work with --validate-every (the best validation is not checkpointed)");
     }
-    let mut run = RunDir::create_with(out, &cfg, a.overwrite)?;
-    let t0 = std::time::Instant::now();
-    let mut steps = 0u64;
-    let mut evals = Vec::new();
-    let mut on_episode = |p: pro_dueling::rl::Progress<'_>| {
-            let r = match p {
-                pro_dueling::rl::Progress::Episode(r) => r,
-                pro_dueling::rl::Progress::Eval { point, best } => {
-                    println!("{point}{}", if best { " (best so far: kept)" } else { "" });
-                    evals.push(point.clone());
-                    return run
-                        .write_evals(&report::eval_rows(&evals))
-                        .map_err(|e| pro_dueling::rl::RlError::Callback { episode: point.episode, message: e.to_string() });
-                }
-            };
-            steps += u64::from(r.steps);
-            println!(
-                "episode {:4} steps {:3} return {:8.1} {:9} epsilon {:.3} {:.0} steps/s",
-                r.episode,
-                r.steps,
-                r.total_reward,
-                r.outcome.as_str(),
-                r.epsilon,
-                r.env_steps_per_s
-            );
-            run.append_episode(r.into())
-                .map(|_| ())
-                .map_err(|e| pro_dueling::rl::RlError::Callback { episode: r.episode, message: e.to_string() })
+    let env_record = InProcess {
+        in_process: true,
+        sim_seed,
+        sim_env: SimEnvConfig { reset_world: spec.is_dynamic(), ..SimEnvConfig::default() },
+        random_tasks: a.random_tasks.as_deref(),
     };
+    // Ctrl-C (or a SIGTERM) ends the run after the episode, with a
+    // checkpoint that --resume continues from.
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, stop.clone()).context("cannot install the signal handler")?;
+    }
+    let console = &mut train::Stdout { stop: Some(stop.clone()) };
+    let plan = RunPlan {
+        root: root().to_path_buf(),
+        task: spec.clone(),
+        config: cfg,
+        episodes,
+        run_dir: out.clone(),
+        robot: root().join("urdf/pro_dueling_burger.urdf"),
+        resume: a.resume,
+        overwrite: a.overwrite,
+        checkpoints: a.checkpoints,
+        hint: "--resume continues a run, --overwrite starts again in it".into(),
+    };
+    let mut run = TrainingRun::open(plan, &env_record, console)?;
     let model_path = out.join("model.safetensors");
     // Best validation so far: (goals, -mean steps of the goals), episode.
     let mut best: Option<((usize, f64), u32)> = None;
@@ -509,12 +512,18 @@ fn train(a: &TrainArgs) -> Result<()> {
     let mut target = 0;
     while target < episodes {
         target = (target + chunk).min(episodes);
-        trainer.run(&mut *env, target, &mut on_episode, None)?;
+        if run.train(&mut *env, target, &stop, console)?.stopped {
+            console.warn(&format!(
+                "stopped after {} episodes; --resume continues from the checkpoint",
+                run.trainer().episodes_done()
+            ));
+            return Ok(());
+        }
         let Some(v) = validation.as_mut() else { continue };
         v.rewind();
         let (mut goals, mut goal_steps) = (0usize, 0u64);
         for _ in 0..validate_tasks {
-            let e = trainer.evaluate(v)?;
+            let e = run.trainer_mut().evaluate(v)?;
             if e.outcome == pro_dueling::rl::Outcome::Goal {
                 goals += 1;
                 goal_steps += u64::from(e.steps);
@@ -526,56 +535,26 @@ fn train(a: &TrainArgs) -> Result<()> {
         println!("validation after {target} episodes: {goals}/{validate_tasks} goals, mean {mean:.0} steps{}", if better { " (best so far: saved)" } else { "" });
         if better {
             best = Some((score, target));
-            trainer.save_model(&model_path)?;
+            run.trainer().save_model(&model_path)?;
         }
     }
-    let wall = t0.elapsed().as_secs_f64();
     match best {
         Some((_, at)) => {
-            trainer.save_model(&out.join("model_last.safetensors"))?;
+            run.trainer().save_model(&out.join("model_last.safetensors"))?;
             println!("model.safetensors is the network after {at} episodes (best validation); model_last.safetensors after {episodes}");
         }
-        None => {
-            // Without --validate-every: the network of the best greedy run
-            // of the task during training (trainer.eval_every), as train_node.
-            trainer.save_model(&out.join("model_last.safetensors"))?;
-            if trainer.save_best_model(&model_path)? {
-                let b = trainer.best().expect("a best run");
-                println!(
-                    "model.safetensors is the network after {} episodes (best greedy runs: mean {:.0} steps); model_last.safetensors after {episodes}",
-                    b.episode, b.steps
-                );
-            }
-        }
+        // Without --validate-every: the network of the best greedy run of
+        // the task during training (trainer.eval_every), as train_node.
+        None => run.keep_models(console)?,
     }
     // The greedy path on the named task (not a random one): in the training
     // simulator, as train_node does, so both give the same path.
-    let eval = if a.random_tasks.is_some() {
-        trainer.evaluate(&mut task_env(&spec, sim_seed)?)?
+    if a.random_tasks.is_some() {
+        run.greedy_run(&mut task_env(&spec, sim_seed)?, console)?;
     } else {
-        trainer.evaluate_best(&mut *env)?
-    };
-    run.write_eval_path(&PathRecord::from(&eval))?;
-    // The 2D map (plots, lower bound), summary.json and plots, as train_node
-    // writes them.
-    let search = ModelSearchPath::from_env(root());
-    let world = model::load_world(&spec.world_path(root()), &search)?;
-    let robot = model::load_robot_with(&root().join("urdf/pro_dueling_burger.urdf"), &search)?;
-    run.write_world(&report::WorldMap2d::from_task(&world, &spec, robot.footprint_radius(), cfg.reward.goal_distance))?;
-    let (loaded, _) = report::finish_run(out, &report::ReportOptions::default())?;
-    println!("{}", loaded.summary.brief(out));
-    let goals = trainer.records().iter().rev().take(50).filter(|r| r.outcome == pro_dueling::rl::Outcome::Goal).count();
-    println!(
-        "trained {} on {} for {episodes} episodes (seed {seed}) in {wall:.1} s, {:.0} env steps/s; \
-         goals in the last 50: {goals}; greedy: {} in {} steps, {:.3} m",
-        cfg.agent.algorithm.as_str(),
-        spec.name,
-        steps as f64 / wall.max(1e-9),
-        eval.outcome.as_str(),
-        eval.steps,
-        eval.path_length_m
-    );
-    Ok(())
+        run.greedy_run(&mut *env, console)?;
+    }
+    run.finish(true, console)
 }
 
 /// SimEnv reports contacts; navigate_node cannot see them, so neither does

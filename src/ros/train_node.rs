@@ -9,15 +9,13 @@
 //! the checkpoint holds; `resume:=true` cuts it, and the episode runs again.
 
 use super::env_client::{ResetMethod, RosEnv, RosEnvConfig};
-use crate::model::{self, ModelSearchPath, TaskSpec};
-use crate::report::{self, RunDir, WorldMap2d};
-use crate::rl::{self, Algorithm, EnvError, RewardKind, RlConfig, RlError, Task, Trainer};
-use anyhow::{anyhow, bail, Context};
+use crate::model::{self, TaskSpec};
+use crate::rl::{Algorithm, EnvError, RewardKind, RlConfig, RlError};
+use crate::train::{self, Console, Overrides, RunPlan, TrainingRun};
+use anyhow::{anyhow, Context};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-use std::time::Instant;
+use std::sync::atomic::AtomicBool;
 
 /// `~` parameters of `train_node`. Empty strings mean "the default".
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -101,45 +99,40 @@ fn or_default(root: &Path, value: &str, default: &str) -> PathBuf {
     }
 }
 
-/// What the run directory's `config.yaml` holds: every value the run used.
-#[derive(Debug, Clone, Serialize)]
-pub struct ResolvedRun {
-    pub world: String,
-    pub algorithm: String,
-    pub seed: u64,
-    pub episodes: u32,
-    pub task: TaskSpec,
-    pub rl: RlConfig,
-    pub env: RosEnvConfig,
-}
-
 /// Builds the learner configuration from the file and the overrides.
 pub fn resolve_config(params: &TrainNodeParams, root: &Path, task: &TaskSpec) -> anyhow::Result<(RlConfig, u32)> {
     let path = or_default(root, &params.config, "config/agent.yaml");
-    // Parsed without resolving: the reward kind left open in the file must
-    // follow the algorithm chosen here.
-    let text = crate::input_file::read_text(&path, crate::input_file::Kind::Yaml)
-        .with_context(|| format!("cannot read the learner configuration {}", path.display()))?;
-    let mut cfg: RlConfig = serde_yaml_ng::from_str(&text)
-        .map_err(|e| RlError::ConfigParse { path: path.clone(), message: crate::input_file::parse_error(&e.to_string()) })?;
-    if !params.algorithm.is_empty() {
-        cfg.agent.algorithm = params.algorithm.parse::<Algorithm>().map_err(|e| anyhow!("parameter ~algorithm: {e}"))?;
-    }
-    if !params.reward.is_empty() {
-        cfg.reward.kind = Some(params.reward.parse::<RewardKind>().map_err(|e| anyhow!("parameter ~reward: {e}"))?);
-    }
-    if params.seed >= 0 {
-        cfg.agent.seed = params.seed as u64;
-    }
-    let episodes = if params.episodes > 0 { params.episodes } else { task.episodes };
-    if episodes == 0 {
-        bail!("task '{}' has no training episodes (a test-only task): set ~episodes", task.name);
-    }
-    let cfg = cfg.resolved();
-    cfg.validate()?;
-    Ok((cfg, episodes))
+    let over = Overrides {
+        algorithm: match params.algorithm.as_str() {
+            "" => None,
+            a => Some(a.parse::<Algorithm>().map_err(|e| anyhow!("parameter ~algorithm: {e}"))?),
+        },
+        reward: match params.reward.as_str() {
+            "" => None,
+            r => Some(r.parse::<RewardKind>().map_err(|e| anyhow!("parameter ~reward: {e}"))?),
+        },
+        seed: u64::try_from(params.seed).ok(),
+        episodes: Some(params.episodes).filter(|&e| e > 0),
+    };
+    train::resolve_config(&path, &over, task)
 }
 
+/// Lines to rosout; stops when ROS shuts down.
+struct Rosout;
+
+impl Console for Rosout {
+    fn info(&mut self, line: &str) {
+        rosrust::ros_info!("{line}");
+    }
+
+    fn warn(&mut self, line: &str) {
+        rosrust::ros_warn!("{line}");
+    }
+
+    fn stop_requested(&mut self) -> bool {
+        !rosrust::is_ok()
+    }
+}
 
 fn unknown_keys(value: &serde_json::Value) -> Vec<String> {
     let known = match serde_json::to_value(TrainNodeParams::default()) {
@@ -179,50 +172,25 @@ pub fn run() -> anyhow::Result<()> {
         })?
         .clone();
     let (cfg, episodes) = resolve_config(&params, &root, &spec)?;
-    let algorithm = cfg.agent.algorithm.as_str().to_string();
-    let seed = cfg.agent.seed;
     let run_dir = if params.run_dir.is_empty() {
-        root.join("runs").join(format!("{}_{}_seed{}", spec.name, algorithm, seed))
+        train::default_run_dir(&root, &spec.name, cfg.agent.algorithm.as_str(), cfg.agent.seed)
     } else {
         PathBuf::from(&params.run_dir)
     };
-    let ckpt = run_dir.join("checkpoints").join("checkpoint.safetensors");
-
-    let search = ModelSearchPath::from_env(&root);
-    let world = model::load_world(&spec.world_path(&root), &search)?;
-    let robot_path = or_default(&root, &params.robot, "urdf/pro_dueling_burger.urdf");
-    let robot = model::load_robot_with(&robot_path, &search)?;
-    let (mut trainer, mut run) = if params.resume && ckpt.is_file() {
-        let trainer = Trainer::resume(&ckpt)?;
-        let done = trainer.episodes_done();
-        let run = RunDir::open_for_resume(&run_dir, done.checked_sub(1))?;
-        rosrust::ros_info!("train_node: resuming {} after episode {} of {}", run_dir.display(), done, episodes);
-        (trainer, run)
-    } else {
-        let task = Task { start: spec.start_pose(), goal: spec.goal, max_steps: cfg.trainer.max_steps };
-        let resolved = ResolvedRun {
-            world: spec.name.clone(),
-            algorithm: algorithm.clone(),
-            seed,
-            episodes,
-            task: spec.clone(),
-            rl: cfg.clone(),
-            env: params.env.clone(),
-        };
-        let run = RunDir::create_with(&run_dir, &resolved, params.overwrite).with_context(|| {
-            format!(
-                "run directory {} (pass resume:=true to continue a run, overwrite:=true to start again in it, or another run_dir)",
-                run_dir.display()
-            )
-        })?;
-        // The 2D map for plots and the lower bound, so the report never has
-        // to parse world files.
-        run.write_world(&WorldMap2d::from_task(&world, &spec, robot.footprint_radius(), cfg.reward.goal_distance))?;
-        (Trainer::new(cfg, task)?, run)
+    let console = &mut Rosout;
+    let plan = RunPlan {
+        robot: or_default(&root, &params.robot, "urdf/pro_dueling_burger.urdf"),
+        root,
+        task: spec.clone(),
+        config: cfg,
+        episodes,
+        run_dir: run_dir.clone(),
+        resume: params.resume,
+        overwrite: params.overwrite,
+        checkpoints: true,
+        hint: "pass resume:=true to continue a run, overwrite:=true to start again in it, or another run_dir".into(),
     };
-    trainer.set_checkpoint_path(Some(ckpt.clone()));
-    let field = crate::rl::shaping_field(trainer.config(), &world, spec.goal, robot.footprint_radius());
-    trainer.set_shaping_field(field);
+    let mut run = TrainingRun::open(plan, &params.env, console)?;
 
     let mut env_cfg = params.env.clone();
     if spec.is_dynamic() && env_cfg.reset == ResetMethod::SetModelState {
@@ -235,53 +203,20 @@ pub fn run() -> anyhow::Result<()> {
     env.wait_for_simulator()?;
     rosrust::ros_info!(
         "train_node: {} on task {} ({} episodes, seed {}) -> {}",
-        algorithm,
+        run.trainer().config().agent.algorithm.as_str(),
         spec.name,
         episodes,
-        trainer.config().agent.seed,
+        run.trainer().config().agent.seed,
         run_dir.display()
     );
 
-    let stop = Arc::new(AtomicBool::new(false));
-    let t0 = Instant::now();
-    let steps_before: u64 = trainer.records().iter().map(|r| u64::from(r.steps)).sum();
-    let mut evals = trainer.evals().to_vec();
+    let stop = AtomicBool::new(false);
     loop {
-        let mut on_progress = |p: rl::Progress<'_>| -> Result<(), RlError> {
-            let r = match p {
-                rl::Progress::Episode(r) => r,
-                rl::Progress::Eval { point, best } => {
-                    evals.push(point.clone());
-                    run.write_evals(&report::eval_rows(&evals))
-                        .map_err(|e| RlError::Callback { episode: point.episode, message: e.to_string() })?;
-                    rosrust::ros_info!("{}{}", point, if best { " (best so far: kept)" } else { "" });
-                    return Ok(());
-                }
-            };
-            let row = run
-                .append_episode(report::EpisodeRow::from(r))
-                .map_err(|e| RlError::Callback { episode: r.episode, message: e.to_string() })?;
-            rosrust::ros_info!(
-                "episode {:>4}/{}: {:>3} steps, return {:>8.1}, {:<9}, eps {:.3}, success(50) {:>5.1}%, {:>6.0} steps/s",
-                r.episode + 1,
-                episodes,
-                r.steps,
-                r.total_reward,
-                format!("{:?}", r.outcome).to_lowercase(),
-                r.epsilon,
-                100.0 * row.success_rate_rolling,
-                r.env_steps_per_s
-            );
-            if !rosrust::is_ok() {
-                stop.store(true, Ordering::Relaxed);
-            }
-            Ok(())
-        };
-        match trainer.run(&mut env, episodes, &mut on_progress, Some(&stop)) {
-            Ok(summary) if summary.stopped => {
+        match run.train(&mut env, episodes, &stop, console) {
+            Ok(end) if end.stopped => {
                 rosrust::ros_warn!(
                     "train_node: stopped after {} episodes; resume:=true continues from the checkpoint",
-                    trainer.episodes_done()
+                    run.trainer().episodes_done()
                 );
                 return Ok(());
             }
@@ -289,58 +224,22 @@ pub fn run() -> anyhow::Result<()> {
             Err(RlError::Env(e)) if rosrust::is_ok() => {
                 // The simulator died or stalled mid-episode: that episode is
                 // not recorded; wait for the simulator and run it again.
-                rosrust::ros_err!("train_node: episode {} lost: {}; waiting for the simulator", trainer.episodes_done() + 1, e);
+                rosrust::ros_err!(
+                    "train_node: episode {} lost: {}; waiting for the simulator",
+                    run.trainer().episodes_done() + 1,
+                    e
+                );
                 wait_for_simulator_forever(&env)?;
             }
             Err(e) => return Err(e.into()),
         }
     }
-    let wall = t0.elapsed().as_secs_f64();
-    let steps: u64 = trainer.records().iter().map(|r| u64::from(r.steps)).sum::<u64>() - steps_before;
-    // model.safetensors: the network of the best greedy run during training
-    // (trainer.eval_every), the one navigate.launch drives; model_last: the
-    // network after the last episode.
-    trainer.save_model(&run_dir.join("model_last.safetensors"))?;
-    if trainer.save_best_model(&run_dir.join("model.safetensors"))? {
-        rosrust::ros_info!(
-            "train_node: model.safetensors is the network after {} episodes (best greedy runs: mean {:.0} steps); model_last.safetensors after {}",
-            trainer.best().map_or(0, |b| b.episode),
-            trainer.best().map_or(0.0, |b| b.steps),
-            trainer.episodes_done()
-        );
-    } else {
-        rosrust::ros_info!("train_node: no greedy run reached the goal: model.safetensors is the last network");
-    }
+    run.keep_models(console)?;
     if params.evaluate {
-        let eval = trainer.evaluate_best(&mut env)?;
-        run.write_eval_path(&report::PathRecord::from(&eval))?;
-        rosrust::ros_info!(
-            "train_node: greedy run: {:?} in {} steps, {:.3} m",
-            eval.outcome,
-            eval.steps,
-            eval.path_length_m
-        );
+        run.greedy_run(&mut env, console)?;
     }
-    let done = format!(
-        "train_node: done: {} episodes, {} env steps in {:.1} s ({:.0} env steps/s) -> {}",
-        trainer.episodes_done(),
-        steps,
-        wall,
-        steps as f64 / wall.max(1e-9),
-        run_dir.display()
-    );
-    if params.plots {
-        let (loaded, pngs) = report::finish_run(&run_dir, &report::ReportOptions::default())?;
-        rosrust::ros_info!("train_node: {} plots in {}", pngs.len(), run_dir.join("plots").display());
-        rosrust::ros_info!("{done}");
-        // The last thing train_node says: what a user reads without opening a file.
-        for line in loaded.summary.brief(&run_dir).lines() {
-            rosrust::ros_info!("{line}");
-        }
-    } else {
-        rosrust::ros_info!("{done}");
-    }
-    Ok(())
+    // The last thing train_node says: what a user reads without opening a file.
+    run.finish(params.plots, console)
 }
 
 fn wait_for_simulator_forever(env: &RosEnv) -> anyhow::Result<()> {
@@ -351,11 +250,6 @@ fn wait_for_simulator_forever(env: &RosEnv) -> anyhow::Result<()> {
             Err(e) => return Err(e.into()),
         }
     }
-}
-
-/// The run directory a launch file would use, for scripts: `<root>/runs/<task>_<algorithm>_seed<seed>`.
-pub fn default_run_dir(root: &Path, task: &str, algorithm: &str, seed: u64) -> PathBuf {
-    root.join("runs").join(format!("{task}_{algorithm}_seed{seed}"))
 }
 
 #[cfg(test)]
