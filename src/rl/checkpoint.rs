@@ -40,7 +40,7 @@ use super::config::RlConfig;
 use super::network::{NetworkShape, QNetwork};
 use super::replay::Replay;
 use super::task::Task;
-use super::trainer::{EpisodeRecord, EvalPoint, Trainer};
+use super::record::{EpisodeRecord, EvalPoint};
 use super::RlError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -338,8 +338,29 @@ fn read_file(path: &Path) -> Result<Vec<u8>, RlError> {
     crate::input_file::read(path, crate::input_file::Kind::Checkpoint).map_err(io_err(path))
 }
 
+/// What a training checkpoint holds, borrowed from the trainer that saves it.
+pub(crate) struct Saved<'a> {
+    pub cfg: &'a RlConfig,
+    pub task: &'a Task,
+    pub agent: &'a Agent,
+    pub records: &'a [EpisodeRecord],
+    pub evals: &'a [EvalPoint],
+    /// The best greedy evaluation and its online network's parameters.
+    pub best: Option<&'a (EvalPoint, Vec<f32>)>,
+}
+
+/// What a training checkpoint gives back, for `Trainer::resume`.
+pub(crate) struct Restored {
+    pub cfg: RlConfig,
+    pub task: Task,
+    pub agent: Agent,
+    pub records: Vec<EpisodeRecord>,
+    pub evals: Vec<EvalPoint>,
+    pub best: Option<(EvalPoint, Vec<f32>)>,
+}
+
 /// Writes a full training checkpoint (see the module docs).
-pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
+pub(crate) fn save_trainer(tr: &Saved<'_>, path: &Path) -> Result<(), RlError> {
     let agent = &tr.agent;
     let shape = *agent.shape();
     let mut ts = TensorSet::default();
@@ -347,7 +368,7 @@ pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
     ts.network("target", &shape, agent.learner.target.params());
     ts.network("adam.exp_avg", &shape, &agent.learner.adam.m);
     ts.network("adam.exp_avg_sq", &shape, &agent.learner.adam.v);
-    if let Some((_, params)) = &tr.best {
+    if let Some((_, params)) = tr.best {
         ts.network("best", &shape, params);
     }
     let store = agent.replay.store();
@@ -386,10 +407,10 @@ pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
             head: store.head(),
             max_priority_bits: max_priority.to_bits(),
         },
-        task: tr.task,
-        records: tr.records.clone(),
-        evals: tr.evals.clone(),
-        best: tr.best.as_ref().map(|(p, _)| p.clone()),
+        task: *tr.task,
+        records: tr.records.to_vec(),
+        evals: tr.evals.to_vec(),
+        best: tr.best.map(|(p, _)| p.clone()),
     };
     // YAML, not JSON: serde_json's default float parser can be one ULP off,
     // and the records must survive a resume exactly.
@@ -413,7 +434,7 @@ pub(crate) fn save_trainer(tr: &Trainer, path: &Path) -> Result<(), RlError> {
 }
 
 /// Loads a checkpoint written by [`save_trainer`].
-pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
+pub(crate) fn load_trainer(path: &Path) -> Result<Restored, RlError> {
     let bytes = read_file(path)?;
     let f = Loaded::parse(path, &bytes)?;
     let format = f.meta("format")?;
@@ -515,8 +536,7 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
             ),
         ));
     }
-    let mut tr = Trainer::from_parts(cfg, state.task, agent, state.records)?;
-    tr.best = match state.best {
+    let best = match state.best {
         Some(p) => {
             let mut params = vec![0.0f32; shape.param_count()];
             f.network("best", &shape, &mut params)?;
@@ -524,8 +544,7 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Trainer, RlError> {
         }
         None => None,
     };
-    tr.evals = state.evals;
-    Ok(tr)
+    Ok(Restored { cfg, task: state.task, agent, records: state.records, evals: state.evals, best })
 }
 
 /// Writes the online network with its configuration (see the module docs).

@@ -7,132 +7,25 @@ use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::RobotEnv;
 use super::outcome::Outcome;
+use super::record::{EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
+use super::checkpoint::{Restored, Saved};
 use super::reward::Shaping;
 use super::task::{Task, TaskLogic};
 use super::RlError;
 use super::network::QNetwork;
 use crate::model::{GeodesicField, Pose2, World};
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// One finished training episode, as the trainer records it (and its
-/// checkpoints keep). Its row in the run directory's `episodes.csv` is a
-/// `report::EpisodeRow`: these columns but `path_length_m` and
-/// `learn_steps`, plus the run's rolling success rate.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EpisodeRecord {
-    /// Episode number, from 0.
-    pub episode: u32,
-    /// Control steps taken.
-    pub steps: u32,
-    /// Undiscounted sum of rewards.
-    #[serde(rename = "return")]
-    pub total_reward: f64,
-    pub outcome: Outcome,
-    /// Exploration rate used during the episode.
-    pub epsilon: f64,
-    /// Mean training loss over the episode's learning steps (`None` before
-    /// learning starts).
-    pub mean_loss: Option<f64>,
-    /// Wall-clock duration of the episode, seconds.
-    pub wall_time_s: f64,
-    /// Environment steps per wall-clock second during the episode
-    /// (including learning).
-    pub env_steps_per_s: f64,
-    /// Distance driven, metres (sum of straight segments between poses).
-    pub path_length_m: f64,
-    /// Learning steps taken so far in the run.
-    pub learn_steps: u64,
-}
-
-/// A greedy (epsilon = 0, no learning) run of the task.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EvalResult {
-    pub outcome: Outcome,
-    pub steps: u32,
-    #[serde(rename = "return")]
-    pub total_reward: f64,
-    /// Robot poses from the start to the end, one per control step.
-    pub path: Vec<Pose2>,
-    pub path_length_m: f64,
-}
-
-/// One greedy evaluation during training ([`TrainerConfig::eval_every`](super::TrainerConfig::eval_every),
-/// [`TrainerConfig::eval_runs`](super::TrainerConfig::eval_runs) runs): a row of `RUN/evals.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EvalPoint {
-    /// Training episodes finished when the evaluation was made.
-    pub episode: u32,
-    /// Greedy runs made, and how many reached the goal.
-    pub runs: u32,
-    pub goals: u32,
-    /// [`Outcome::Goal`] when every run reached the goal, else the outcome
-    /// of the first run that did not.
-    pub outcome: Outcome,
-    /// Means over the runs.
-    pub steps: f64,
-    #[serde(rename = "return")]
-    pub total_reward: f64,
-    pub path_length_m: f64,
-}
-
-impl EvalPoint {
-    /// `true` when `self` drove better than `other`: every run reached the
-    /// goal and not every run of `other` did, or both and `self` took fewer
-    /// steps on average.
-    pub fn beats(&self, other: Option<&EvalPoint>) -> bool {
-        if self.outcome != Outcome::Goal {
-            return false;
-        }
-        match other {
-            None => true,
-            Some(o) => o.outcome != Outcome::Goal || self.steps < o.steps,
-        }
-    }
-}
-
-/// The log line of an evaluation: `greedy runs after 40 episodes: 3/3
-/// reached the goal, mean 251 steps, 7.51 m`.
-impl std::fmt::Display for EvalPoint {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "greedy runs after {} episodes: {}/{} reached the goal, mean {:.0} steps, {:.2} m",
-            self.episode, self.goals, self.runs, self.steps, self.path_length_m
-        )
-    }
-}
-
-/// Something [`Trainer::run`] reports to its caller.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Progress<'a> {
-    /// A training episode finished (one `episodes.csv` row).
-    Episode(&'a EpisodeRecord),
-    /// A greedy run finished; `best` when its network is the new
-    /// [`Trainer::best`].
-    Eval { point: &'a EvalPoint, best: bool },
-}
-
-/// How a call of [`Trainer::run`] ended (not a run's summary of results:
-/// that is `report::RunSummary`, `summary.json`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunEnd {
-    /// Episodes finished in this call.
-    pub episodes_run: u32,
-    /// `true` when the stop flag ended the run early.
-    pub stopped: bool,
-}
-
 /// Agent plus task plus progress: everything a training run needs.
 #[derive(Debug, Clone)]
 pub struct Trainer {
-    pub(crate) cfg: RlConfig,
-    pub(crate) task: Task,
-    pub(crate) agent: Agent,
-    pub(crate) records: Vec<EpisodeRecord>,
+    cfg: RlConfig,
+    task: Task,
+    agent: Agent,
+    records: Vec<EpisodeRecord>,
     logic: TaskLogic,
     checkpoint_path: Option<PathBuf>,
     state: Vec<f32>,
@@ -141,9 +34,9 @@ pub struct Trainer {
     /// has the world).
     shaping_field: Option<Arc<GeodesicField>>,
     /// Greedy runs made during training, in order.
-    pub(crate) evals: Vec<EvalPoint>,
+    evals: Vec<EvalPoint>,
     /// The best of them and its online network's parameters.
-    pub(crate) best: Option<(EvalPoint, Vec<f32>)>,
+    best: Option<(EvalPoint, Vec<f32>)>,
 }
 
 /// The distance field `cfg` asks for, if any: geodesic distance to `goal`
@@ -205,7 +98,11 @@ impl Trainer {
     /// same agent, replay, RNG, counters and records; the configuration and
     /// task are the checkpoint's.
     pub fn resume(path: &Path) -> Result<Self, RlError> {
-        super::checkpoint::load_trainer(path)
+        let r: Restored = super::checkpoint::load_trainer(path)?;
+        let mut tr = Self::from_parts(r.cfg, r.task, r.agent, r.records)?;
+        tr.evals = r.evals;
+        tr.best = r.best;
+        Ok(tr)
     }
 
     /// Where [`Self::run`] writes checkpoints (`None`: nowhere).
@@ -215,7 +112,15 @@ impl Trainer {
 
     /// Writes a checkpoint now (atomically; see [`super::checkpoint`]).
     pub fn save_checkpoint(&self, path: &Path) -> Result<(), RlError> {
-        super::checkpoint::save_trainer(self, path)
+        let saved = Saved {
+            cfg: &self.cfg,
+            task: &self.task,
+            agent: &self.agent,
+            records: &self.records,
+            evals: &self.evals,
+            best: self.best.as_ref(),
+        };
+        super::checkpoint::save_trainer(&saved, path)
     }
 
     /// Writes the online network alone (for `navigate_node` and PyTorch).
