@@ -30,6 +30,12 @@ pub fn iso_to_pose2(iso: &Isometry3<f64>) -> Pose2 {
     )
 }
 
+/// True when every component of `iso` is finite.
+pub fn iso_is_finite(iso: &Isometry3<f64>) -> bool {
+    iso.translation.vector.iter().all(|v| v.is_finite())
+        && iso.rotation.coords.iter().all(|v| v.is_finite())
+}
+
 /// True when every component is finite.
 pub fn pose2_is_finite(p: Pose2) -> bool {
     p.x.is_finite() && p.y.is_finite() && p.yaw.is_finite()

@@ -17,7 +17,8 @@
 
 use crate::model::Laser;
 use nalgebra::{Isometry3, Vector3};
-use rand::Rng;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 /// One laser scan, fields as in `sensor_msgs/LaserScan`.
@@ -42,6 +43,26 @@ pub struct Scan {
     pub ranges: Vec<f32>,
     /// Simulated time of the scan (s since start or reset).
     pub time: f64,
+}
+
+/// The laser noise of the scan taken at simulated time `time_ns` after the
+/// `resets`-th `reset` (time restarts at 0 there, and the noise must not
+/// repeat): a ChaCha8 stream of its own per instant (the key mixes seed and
+/// reset count with a constant, so it never meets the odometry stream).
+/// Noise is thus a function of seed, reset count and simulated time, not of
+/// how many scans were taken before: reading
+/// the scan twice at one instant (lockstep's first observation after a
+/// teleport, a second client) gives the same ranges and shifts nothing
+/// later, so an in-process run and a ROS run of the same seed see the same
+/// noise.
+pub(super) fn laser_noise_rng(seed: u64, resets: u64, time_ns: u64) -> ChaCha8Rng {
+    const LASER_KEY: u64 = 0x4C41_5345_5221_0001; // "LASER!" + version
+    // Odd multiplier (2^64 / golden ratio): distinct reset counts give
+    // distinct keys.
+    let key = seed ^ LASER_KEY ^ resets.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let mut rng = ChaCha8Rng::seed_from_u64(key);
+    rng.set_stream(time_ns);
+    rng
 }
 
 /// A laser's fixed geometry, precomputed once.

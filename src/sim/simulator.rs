@@ -10,21 +10,24 @@
 //! them). A Gazebo-like dynamic body would add mass, friction and solver
 //! tuning without changing what the learner sees (it stops at the first
 //! contact), and would be much slower.
+//!
+//! Beside it: input checks in `validate`, the world models in `model_set`,
+//! odometry in `odometry`, the laser in `laser`.
 
 use super::config::SimConfig;
 use super::convert::{
-    iso_to_pose2, laser_in_root, pose2_is_finite, pose2_to_iso, to_pose, to_primitive,
+    iso_is_finite, iso_to_pose2, laser_in_root, pose2_is_finite, pose2_to_iso, to_pose, to_primitive,
 };
 use super::diff_drive::{integrate_arc, ramp, wrap_angle, DriveParams, LEFT, RIGHT};
-use super::laser::{LaserModel, Scan};
-use super::motion::{start_script, Moving};
+use super::laser::{laser_noise_rng, LaserModel, Scan};
+use super::model_set::ModelSet;
+use super::odometry::{self, Odometry};
+use super::validate::{validate_config, validate_robot};
 use super::SimError;
-use crate::bullet::{self, BulletWorld, ObjectHandle};
+use crate::bullet::{self, BulletWorld};
 use crate::model::{ConstantTwist, OdometrySource, Pose2, Robot, Shape, World, WorldModel};
 use nalgebra::{Isometry3, Point3, Vector3};
-use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::StandardNormal;
 
 /// What [`Simulator::set_command`] did with a command.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,22 +38,6 @@ pub enum CommandStatus {
     Clamped { linear: f64, angular: f64 },
     /// A component was not finite; the previous command stays in force.
     Ignored,
-}
-
-/// Odometry as the diff-drive plugin reports it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Odometry {
-    /// Pose of the robot's root link in the odometry frame. With the `world`
-    /// source that frame is the world; with `encoder` it coincides with the
-    /// world at start and after a reset (the spawn pose), then drifts.
-    pub pose: Pose2,
-    /// Body-frame linear speed (m/s).
-    pub linear: f64,
-    /// Angular speed (rad/s).
-    pub angular: f64,
-    pub source: OdometrySource,
-    /// Simulated time of the sample (s).
-    pub time: f64,
 }
 
 /// A contact between the robot and a world model.
@@ -66,52 +53,13 @@ pub struct Contact {
     pub depth: f64,
 }
 
-#[derive(Debug, Clone)]
-struct ShapePart {
-    handle: ObjectHandle,
-    collision: String,
-    /// Shape pose in the model frame.
-    local: Isometry3<f64>,
-}
-
-#[derive(Debug, Clone)]
-struct ModelEntry {
-    /// The description, with `pose` kept current.
-    desc: WorldModel,
-    /// Pose to return to on reset (as loaded or spawned).
-    initial_pose: Isometry3<f64>,
-    parts: Vec<ShapePart>,
-    /// What moves it now, if anything (see `super::motion`).
-    moving: Option<Moving>,
-}
-
-/// The laser noise of the scan taken at simulated time `time_ns` after the
-/// `resets`-th `reset` (time restarts at 0 there, and the noise must not
-/// repeat): a ChaCha8 stream of its own per instant (the key mixes seed and
-/// reset count with a constant, so it never meets the odometry stream).
-/// Noise is thus a function of seed, reset count and simulated time, not of
-/// how many scans were taken before: reading
-/// the scan twice at one instant (lockstep's first observation after a
-/// teleport, a second client) gives the same ranges and shifts nothing
-/// later, so an in-process run and a ROS run of the same seed see the same
-/// noise.
-fn laser_noise_rng(seed: u64, resets: u64, time_ns: u64) -> ChaCha8Rng {
-    const LASER_KEY: u64 = 0x4C41_5345_5221_0001; // "LASER!" + version
-    // Odd multiplier (2^64 / golden ratio): distinct reset counts give
-    // distinct keys.
-    let key = seed ^ LASER_KEY ^ resets.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    let mut rng = ChaCha8Rng::seed_from_u64(key);
-    rng.set_stream(time_ns);
-    rng
-}
-
 /// The deterministic simulator; see the module docs.
 #[derive(Debug)]
 pub struct Simulator {
     robot: Robot,
     cfg: SimConfig,
     bullet: BulletWorld,
-    models: Vec<ModelEntry>,
+    models: ModelSet,
     drive: DriveParams,
     laser: Option<LaserModel>,
     odom_rng: ChaCha8Rng,
@@ -123,8 +71,6 @@ pub struct Simulator {
     /// `reset`/`reset_world` calls since `reseed`: the episode number of the
     /// task motions' random draws.
     motion_epoch: u64,
-    /// Models with a motion in force (the step skips motion work when 0).
-    n_moving: usize,
     pose: Pose2,
     command: (f64, f64),
     /// Current rim speeds (m/s), left and right.
@@ -142,130 +88,6 @@ pub struct Simulator {
     ray_hits: Vec<f64>,
 }
 
-fn check(field: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<(), SimError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(SimError::InvalidConfig {
-            field,
-            value,
-            reason,
-        })
-    }
-}
-
-fn invalid_robot(robot: &Robot, field: &str, value: impl ToString, reason: &str) -> SimError {
-    SimError::InvalidRobot {
-        robot: robot.name.clone(),
-        field: field.into(),
-        value: value.to_string(),
-        reason: reason.into(),
-    }
-}
-
-fn validate_config(cfg: &SimConfig) -> Result<(), SimError> {
-    let r = cfg.physics_rate_hz;
-    check(
-        "physics_rate_hz",
-        r,
-        r.is_finite() && r > 0.0,
-        "must be finite and > 0",
-    )?;
-    check(
-        "max_linear",
-        cfg.max_linear,
-        cfg.max_linear.is_finite() && cfg.max_linear >= 0.0,
-        "must be finite and >= 0",
-    )?;
-    check(
-        "max_angular",
-        cfg.max_angular,
-        cfg.max_angular.is_finite() && cfg.max_angular >= 0.0,
-        "must be finite and >= 0",
-    )?;
-    let g = cfg.ground_clearance;
-    check(
-        "ground_clearance",
-        g,
-        g.is_finite() && g >= 0.0,
-        "must be finite and >= 0",
-    )?;
-    for (field, v) in cfg.odom_noise.fields() {
-        check(
-            field,
-            v,
-            v.is_finite() && v >= 0.0,
-            "must be finite and >= 0",
-        )?;
-    }
-    for (field, v) in [
-        ("spawn.x", cfg.spawn.x),
-        ("spawn.y", cfg.spawn.y),
-        ("spawn.yaw", cfg.spawn.yaw),
-    ] {
-        check(field, v, v.is_finite(), "must be finite")?;
-    }
-    Ok(())
-}
-
-fn validate_robot(robot: &Robot) -> Result<(), SimError> {
-    let d = &robot.diff_drive;
-    for (field, v) in [
-        ("wheelSeparation", d.wheel_separation),
-        ("wheelDiameter", d.wheel_diameter),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(invalid_robot(robot, field, v, "must be finite and > 0"));
-        }
-    }
-    for (field, v) in [
-        ("wheelAcceleration", d.wheel_acceleration),
-        ("wheelTorque", d.wheel_torque),
-    ] {
-        if v.is_nan() {
-            return Err(invalid_robot(robot, field, v, "must be a number"));
-        }
-    }
-    if let Some(l) = &robot.laser {
-        if l.samples == 0 {
-            return Err(invalid_robot(
-                robot,
-                "laser samples",
-                l.samples,
-                "must be >= 1",
-            ));
-        }
-        if !(l.min_angle.is_finite() && l.max_angle.is_finite() && l.min_angle <= l.max_angle) {
-            return Err(invalid_robot(
-                robot,
-                "laser min_angle/max_angle",
-                format!("{}/{}", l.min_angle, l.max_angle),
-                "must be finite with min <= max",
-            ));
-        }
-        if !(l.range_min.is_finite()
-            && l.range_max.is_finite()
-            && 0.0 <= l.range_min
-            && l.range_min < l.range_max)
-        {
-            return Err(invalid_robot(
-                robot,
-                "laser range min/max",
-                format!("{}/{}", l.range_min, l.range_max),
-                "must be finite with 0 <= min < max",
-            ));
-        }
-        if !(l.noise_mean.is_finite() && l.noise_stddev.is_finite() && l.noise_stddev >= 0.0) {
-            return Err(invalid_robot(
-                robot,
-                "laser noise mean/stddev",
-                format!("{}/{}", l.noise_mean, l.noise_stddev),
-                "must be finite with stddev >= 0",
-            ));
-        }
-    }
-    Ok(())
-}
 
 impl Simulator {
     /// Builds the simulator: the robot at `cfg.spawn`, every model of `world`
@@ -318,22 +140,20 @@ impl Simulator {
                 })?;
         }
 
-        let mut odom_rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-        odom_rng.set_stream(1);
+        let odom_rng = odometry::odom_rng(cfg.seed);
         let n_rays = laser.as_ref().map_or(0, |l| l.local_dirs.len());
         let spawn = Pose2::new(cfg.spawn.x, cfg.spawn.y, wrap_angle(cfg.spawn.yaw));
         let mut sim = Self {
             robot: robot.clone(),
             cfg,
             bullet,
-            models: Vec::new(),
+            models: ModelSet::default(),
             drive,
             laser,
             odom_rng,
             time_ns: 0,
             resets: 0,
             motion_epoch: 0,
-            n_moving: 0,
             pose: spawn,
             command: (0.0, 0.0),
             rim: [0.0; 2],
@@ -408,24 +228,16 @@ impl Simulator {
         self.contacts.clear();
         let t0 = self.time_ns;
         for k in 1..=n as u64 {
-            if self.n_moving > 0 {
-                self.move_models(t0.saturating_add((k as f64 * h * 1e9).round() as u64));
+            if self.models.has_moving() {
+                // The substep's contact test that follows sees a model that
+                // moved into the robot.
+                let now = t0.saturating_add((k as f64 * h * 1e9).round() as u64);
+                self.models.move_all(&mut self.bullet, now);
             }
             self.substep(h);
         }
         self.time_ns = t0.saturating_add((dt * 1e9).round() as u64);
         self.refresh_odometry();
-    }
-
-    /// Moves every moving model to its pose at `now_ns`. The substep's
-    /// contact test that follows sees a model that moved into the robot.
-    fn move_models(&mut self, now_ns: u64) {
-        for i in 0..self.models.len() {
-            if let Some(m) = &self.models[i].moving {
-                let pose = m.pose_at(now_ns);
-                self.place_model(i, pose);
-            }
-        }
     }
 
     /// Number of physics substeps that `step(dt)` takes.
@@ -448,7 +260,7 @@ impl Simulator {
         let (v, w) = self.drive.twist(self.rim);
         let next = integrate_arc(self.pose, v, w, h);
         let mut depth = self.contacts_at(next);
-        if depth > self.penetration && self.n_moving > 0 {
+        if depth > self.penetration && self.models.has_moving() {
             // A model may have moved into the robot where it stands: that is
             // a contact, and from there the robot may back out as it could
             // from a teleport into an obstacle. (Tested only on a new overlap,
@@ -475,12 +287,8 @@ impl Simulator {
             self.wheel_angle[i] += travel[i] / self.drive.wheel_radius;
         }
         if self.robot.diff_drive.odometry_source == OdometrySource::Encoder {
-            for t in &mut travel {
-                let z: f64 = self.odom_rng.sample(StandardNormal);
-                *t *= 1.0 + slip * z;
-            }
-            let (ev, ew) = self.drive.twist([travel[LEFT] / h, travel[RIGHT] / h]);
-            self.encoder_pose = integrate_arc(self.encoder_pose, ev, ew, h);
+            self.encoder_pose =
+                odometry::encoder_step(self.encoder_pose, travel, slip, &self.drive, h, &mut self.odom_rng);
         }
     }
 
@@ -498,12 +306,7 @@ impl Simulator {
         let mut deepest = 0.0f64;
         for c in &self.contact_buf {
             deepest = deepest.max(c.depth);
-            let Some((model, part)) = self.models.iter().find_map(|m| {
-                m.parts
-                    .iter()
-                    .find(|p| p.handle == c.object)
-                    .map(|p| (&m.desc.name, p))
-            }) else {
+            let Some((model, part)) = self.models.owner(c.object) else {
                 continue;
             };
             let point = Point3::new(c.point[0], c.point[1], c.point[2]);
@@ -526,28 +329,17 @@ impl Simulator {
     }
 
     fn refresh_odometry(&mut self) {
-        let n = self.cfg.odom_noise;
-        let (v, w) = self.drive.twist(self.rim);
-        let mut gauss = |s: f64| -> f64 {
-            let z: f64 = self.odom_rng.sample(StandardNormal);
-            s * z
-        };
-        let source = self.robot.diff_drive.odometry_source;
-        let pose = match source {
-            OdometrySource::World => Pose2::new(
-                self.pose.x + gauss(n.position_stddev),
-                self.pose.y + gauss(n.position_stddev),
-                wrap_angle(self.pose.yaw + gauss(n.yaw_stddev)),
-            ),
-            OdometrySource::Encoder => self.encoder_pose,
-        };
-        self.odom = Odometry {
-            pose,
-            linear: v + gauss(n.linear_stddev),
-            angular: w + gauss(n.angular_stddev),
-            source,
-            time: self.time(),
-        };
+        let twist = self.drive.twist(self.rim);
+        let time = self.time();
+        self.odom = odometry::sample(
+            self.robot.diff_drive.odometry_source,
+            self.pose,
+            self.encoder_pose,
+            twist,
+            self.cfg.odom_noise,
+            &mut self.odom_rng,
+            time,
+        );
     }
 
     /// Simulated seconds since start or the last `reset`.
@@ -588,7 +380,7 @@ impl Simulator {
 
     /// One laser scan from the current pose: one batched ray cast in the
     /// sensor's scan plane, ranges masked as Gazebo does, noise from the
-    /// seed and the simulated time (see `laser_noise_rng`) when `laser_noise` is on. A robot without a laser
+    /// seed and the simulated time (see `super::laser::laser_noise_rng`) when `laser_noise` is on. A robot without a laser
     /// gets a scan with no ranges.
     pub fn scan(&mut self) -> Scan {
         let time = self.time();
@@ -657,10 +449,7 @@ impl Simulator {
     /// motion with new random draws (the next episode of its stream).
     pub fn reset_world(&mut self) {
         self.motion_epoch = self.motion_epoch.wrapping_add(1);
-        for i in 0..self.models.len() {
-            let initial = self.models[i].initial_pose;
-            self.place_model(i, initial);
-        }
+        self.models.return_to_initial_poses(&mut self.bullet);
         self.restart_motions();
         self.command = (0.0, 0.0);
         self.wheel_angle = [0.0; 2];
@@ -676,8 +465,7 @@ impl Simulator {
         self.resets = 0;
         self.motion_epoch = 0;
         self.restart_motions();
-        self.odom_rng = ChaCha8Rng::seed_from_u64(seed);
-        self.odom_rng.set_stream(1);
+        self.odom_rng = odometry::odom_rng(seed);
     }
 
     /// (Re)starts every model's own motion at the current time, from its
@@ -685,18 +473,7 @@ impl Simulator {
     /// twists end.
     fn restart_motions(&mut self) {
         let (seed, epoch, now) = (self.cfg.seed, self.motion_epoch, self.time_ns);
-        self.n_moving = 0;
-        for i in 0..self.models.len() {
-            let pose = {
-                let e = &mut self.models[i];
-                e.moving = e.desc.motion.as_ref().map(|spec| start_script(spec, &e.initial_pose, seed, &e.desc.name, epoch, now));
-                e.moving.as_ref().map(|m| m.pose_at(now))
-            };
-            if let Some(pose) = pose {
-                self.n_moving += 1;
-                self.place_model(i, pose);
-            }
-        }
+        self.models.restart_motions(&mut self.bullet, seed, epoch, now);
     }
 
     fn spawn(&self) -> Pose2 {
@@ -730,73 +507,13 @@ impl Simulator {
     /// by the next scan and contact test. Names must be unique, and differ
     /// from the robot's.
     pub fn add_model(&mut self, m: &WorldModel) -> Result<(), SimError> {
-        if m.name == self.robot.name || self.models.iter().any(|e| e.desc.name == m.name) {
-            return Err(SimError::DuplicateModel {
-                name: m.name.clone(),
-            });
-        }
-        if !iso_is_finite(&m.pose) {
-            return Err(SimError::NonFinitePose {
-                name: m.name.clone(),
-            });
-        }
-        if let Some(spec) = &m.motion {
-            spec.validate().map_err(|source| SimError::Motion { model: m.name.clone(), source })?;
-        }
-        let mut parts: Vec<ShapePart> = Vec::with_capacity(m.collisions.len());
-        for c in &m.collisions {
-            match self
-                .bullet
-                .add_static(&to_primitive(&c.shape), &to_pose(&(m.pose * c.pose)))
-            {
-                Ok(handle) => parts.push(ShapePart {
-                    handle,
-                    collision: c.name.clone(),
-                    local: c.pose,
-                }),
-                Err(source) => {
-                    for p in &parts {
-                        // Just added, so removal cannot fail; nothing to report if it did.
-                        let _ = self.bullet.remove(p.handle);
-                    }
-                    return Err(SimError::Shape {
-                        model: m.name.clone(),
-                        collision: c.name.clone(),
-                        source,
-                    });
-                }
-            }
-        }
-        let moving = m.motion.as_ref().map(|spec| {
-            start_script(spec, &m.pose, self.cfg.seed, &m.name, self.motion_epoch, self.time_ns)
-        });
-        self.models.push(ModelEntry {
-            desc: m.clone(),
-            initial_pose: m.pose,
-            parts,
-            moving: None,
-        });
-        if let Some(mv) = moving {
-            let i = self.models.len() - 1;
-            let pose = mv.pose_at(self.time_ns);
-            self.models[i].moving = Some(mv);
-            self.n_moving += 1;
-            self.place_model(i, pose);
-        }
-        Ok(())
+        let (seed, epoch, now) = (self.cfg.seed, self.motion_epoch, self.time_ns);
+        self.models.add(&mut self.bullet, m, &self.robot.name, seed, epoch, now)
     }
 
     /// Removes a model (Gazebo's `delete_model`).
     pub fn remove_model(&mut self, name: &str) -> Result<(), SimError> {
-        let i = self.index_of(name)?;
-        let entry = self.models.remove(i);
-        if entry.moving.is_some() {
-            self.n_moving -= 1;
-        }
-        for p in &entry.parts {
-            self.bullet.remove(p.handle)?;
-        }
-        Ok(())
+        self.models.remove(&mut self.bullet, name)
     }
 
     /// Moves a model (Gazebo's `set_model_state`); naming the robot moves the
@@ -833,64 +550,30 @@ impl Simulator {
             self.set_robot_pose(iso_to_pose2(&pose));
             return Ok(());
         }
-        let i = self.index_of(name)?;
-        let was_moving = self.models[i].moving.is_some();
-        let now_moving = !twist.is_zero();
-        self.models[i].moving = now_moving.then_some(Moving::Twist { twist, since_ns: self.time_ns });
-        match (was_moving, now_moving) {
-            (false, true) => self.n_moving += 1,
-            (true, false) => self.n_moving -= 1,
-            _ => {}
-        }
-        self.place_model(i, pose);
-        Ok(())
+        self.models.set_twist(&mut self.bullet, name, twist, self.time_ns)
     }
 
     /// A model's world-frame linear (m/s) and angular (rad/s) velocity now:
     /// zero for one standing still, `None` for an unknown name (the robot's
     /// twist is [`Self::robot_twist`]).
     pub fn model_twist(&self, name: &str) -> Option<(Vector3<f64>, Vector3<f64>)> {
-        let e = self.models.iter().find(|e| e.desc.name == name)?;
-        Some(e.moving.as_ref().map_or((Vector3::zeros(), Vector3::zeros()), |m| m.velocity_at(self.time_ns)))
+        self.models.twist(name, self.time_ns)
     }
 
     /// True when some model moves (a script or a commanded twist).
     pub fn has_moving_models(&self) -> bool {
-        self.n_moving > 0
-    }
-
-    fn place_model(&mut self, i: usize, pose: Isometry3<f64>) {
-        let entry = &mut self.models[i];
-        entry.desc.pose = pose;
-        for p in &entry.parts {
-            if let Err(e) = self.bullet.set_pose(p.handle, &to_pose(&(pose * p.local))) {
-                // Handles are ours and poses finite, so this is a bug.
-                log::error!("cannot move model '{}': {e}", entry.desc.name);
-            }
-        }
-    }
-
-    fn index_of(&self, name: &str) -> Result<usize, SimError> {
-        self.models
-            .iter()
-            .position(|e| e.desc.name == name)
-            .ok_or_else(|| SimError::UnknownModel { name: name.into() })
+        self.models.has_moving()
     }
 
     /// Every world model (not the robot) with its current pose, in the order
     /// loaded or added.
     pub fn models(&self) -> impl Iterator<Item = (&str, Isometry3<f64>)> {
-        self.models
-            .iter()
-            .map(|e| (e.desc.name.as_str(), e.desc.pose))
+        self.models.iter()
     }
 
     /// A model's description, with its current pose.
     pub fn model(&self, name: &str) -> Option<&WorldModel> {
-        self.models
-            .iter()
-            .find(|e| e.desc.name == name)
-            .map(|e| &e.desc)
+        self.models.get(name)
     }
 
     /// The robot description the simulator was built from.
@@ -904,10 +587,6 @@ impl Simulator {
     }
 }
 
-fn iso_is_finite(iso: &Isometry3<f64>) -> bool {
-    iso.translation.vector.iter().all(|v| v.is_finite())
-        && iso.rotation.coords.iter().all(|v| v.is_finite())
-}
 
 #[cfg(test)]
 mod tests {
