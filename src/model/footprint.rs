@@ -230,7 +230,7 @@ fn hull_points(shape: &Shape, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
 /// The convex hull of `pts` by Andrew's monotone chain: counter-clockwise,
 /// no repeated first vertex, collinear points and points within 1e-12 m of
 /// another dropped. Used for footprints here and for the inflated
-/// obstacles of `report::shortest_path`.
+/// obstacles of `report::shortest_path` (through `convex_polygon::hull`).
 pub fn convex_hull(mut pts: Vec<Point2<f64>>) -> Vec<Point2<f64>> {
     pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     pts.dedup_by(|a, b| (a.x - b.x).abs() < 1e-12 && (a.y - b.y).abs() < 1e-12);

@@ -9,6 +9,8 @@
 //!   [`parse_sdf_model`] reads one `<sdf><model>` for `spawn_sdf_model`.
 //! - Tasks: [`load_tasks`] reads `config/tasks.yaml`.
 //! - Footprints: [`WorldModel::footprint_2d`] for planning and plots.
+//! - Plane geometry for the shortest-path bound: convex polygons
+//!   (`convex_polygon`) and the visibility-graph search (`visibility`).
 //!
 //! # URDF: what is read, what is ignored
 //!
@@ -57,6 +59,7 @@
 //!   turtlebot3_gazebo models it ([`Laser::turtlebot3_lds`]). Otherwise the
 //!   robot has no laser (`Robot::laser` is `None`).
 
+pub(crate) mod convex_polygon;
 pub mod distance_field;
 pub mod error;
 #[cfg(test)]
@@ -76,6 +79,7 @@ pub mod tasks;
 #[cfg(test)]
 mod paper_worlds;
 mod urdf;
+pub(crate) mod visibility;
 pub mod world;
 mod world_file;
 mod xml;

@@ -40,14 +40,15 @@
 //! when the robot is treated as that disc, as the learner's collision test
 //! (a minimum laser range) effectively does.
 //! Non-convex input polygons are rejected, not hulled (a hull is larger).
+//!
+//! The plane geometry (convex polygons, the n-gons) is in
+//! [`crate::model::convex_polygon`], the search in [`crate::model::visibility`].
 
 use super::error::ReportError;
 use super::world_map::Obstacle2d;
-use crate::model::convex_hull;
-use nalgebra::Point2;
+use crate::model::convex_polygon::{cross, hull, ngon, ConvexPoly};
+use crate::model::visibility::visibility_search;
 use serde::{Deserialize, Serialize};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::f64::consts::PI;
 
 /// Options of [`shortest_path`].
@@ -234,10 +235,6 @@ fn validate(
     Ok(())
 }
 
-fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-}
-
 /// Convex (either winding, collinear vertices allowed) and simple. One or
 /// two vertices (a point, a segment) count as convex.
 fn is_convex(v: &[[f64; 2]]) -> bool {
@@ -287,112 +284,6 @@ fn is_convex(v: &[[f64; 2]]) -> bool {
     (turning.abs() - 2.0 * PI).abs() < 1e-6
 }
 
-/// A convex polygon, counter-clockwise, with unit outward edge normals.
-#[derive(Debug, Clone)]
-struct ConvexPoly {
-    v: Vec<[f64; 2]>,
-    /// Normal of the edge from `v[i]` to `v[i+1]`.
-    n: Vec<[f64; 2]>,
-    bbox: [f64; 4],
-}
-
-/// Depth (metres) a point must reach inside a polygon to count as inside:
-/// touching and sliding along an edge is free.
-const EPS: f64 = 1e-9;
-
-impl ConvexPoly {
-    /// From a CCW hull of at least 3 points.
-    fn new(v: Vec<[f64; 2]>) -> Self {
-        let m = v.len();
-        let mut n = Vec::with_capacity(m);
-        let mut bbox = [
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        ];
-        for i in 0..m {
-            let (a, b) = (v[i], v[(i + 1) % m]);
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let len = dx.hypot(dy);
-            n.push([dy / len, -dx / len]);
-            bbox[0] = bbox[0].min(a[0]);
-            bbox[1] = bbox[1].max(a[0]);
-            bbox[2] = bbox[2].min(a[1]);
-            bbox[3] = bbox[3].max(a[1]);
-        }
-        Self { v, n, bbox }
-    }
-
-    fn strictly_contains(&self, p: [f64; 2]) -> bool {
-        let b = self.bbox;
-        if p[0] <= b[0] || p[0] >= b[1] || p[1] <= b[2] || p[1] >= b[3] {
-            return false;
-        }
-        self.v
-            .iter()
-            .zip(&self.n)
-            .all(|(v, n)| n[0] * (p[0] - v[0]) + n[1] * (p[1] - v[1]) < -EPS)
-    }
-
-    /// Does the segment reach deeper than `EPS` into the interior?
-    /// (Cyrus-Beck clipping against the shrunken half-planes.)
-    fn segment_enters(&self, p: [f64; 2], q: [f64; 2]) -> bool {
-        let b = self.bbox;
-        if p[0].max(q[0]) <= b[0]
-            || p[0].min(q[0]) >= b[1]
-            || p[1].max(q[1]) <= b[2]
-            || p[1].min(q[1]) >= b[3]
-        {
-            return false;
-        }
-        let d = [q[0] - p[0], q[1] - p[1]];
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for (v, n) in self.v.iter().zip(&self.n) {
-            let num = n[0] * (p[0] - v[0]) + n[1] * (p[1] - v[1]) + EPS;
-            let den = n[0] * d[0] + n[1] * d[1];
-            if den.abs() < 1e-15 {
-                if num >= 0.0 {
-                    return false;
-                }
-            } else if den > 0.0 {
-                hi = hi.min(-num / den);
-            } else {
-                lo = lo.max(-num / den);
-            }
-            if lo >= hi {
-                return false;
-            }
-        }
-        lo < hi
-    }
-}
-
-/// Counter-clockwise convex hull without collinear points
-/// ([`convex_hull`], on plain coordinate pairs).
-fn hull(pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
-    convex_hull(pts.into_iter().map(|p| Point2::new(p[0], p[1])).collect())
-        .into_iter()
-        .map(|p| [p.x, p.y])
-        .collect()
-}
-
-/// Regular n-gon offsets of circumradius `rho` (inner) or of inradius `rho`
-/// (outer: circumradius `rho / cos(pi/n)`).
-fn ngon(rho: f64, n: usize, outer: bool) -> Vec<[f64; 2]> {
-    let big = if outer {
-        rho / (PI / n as f64).cos()
-    } else {
-        rho
-    };
-    (0..n)
-        .map(|k| {
-            let a = 2.0 * PI * k as f64 / n as f64;
-            [big * a.cos(), big * a.sin()]
-        })
-        .collect()
-}
-
 /// The grown obstacle as a convex polygon; `None` when it has no interior.
 fn grow(o: &Obstacle2d, r: f64, n: usize, outer: bool) -> Option<ConvexPoly> {
     let pts: Vec<[f64; 2]> = match o {
@@ -420,110 +311,6 @@ fn grow(o: &Obstacle2d, r: f64, n: usize, outer: bool) -> Option<ConvexPoly> {
     };
     let h = hull(pts);
     (h.len() >= 3).then(|| ConvexPoly::new(h))
-}
-
-#[derive(Clone, Copy, PartialEq)]
-struct Item {
-    dist: f64,
-    node: usize,
-}
-impl Eq for Item {}
-impl Ord for Item {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.dist.total_cmp(&self.dist).then(o.node.cmp(&self.node))
-    }
-}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
-/// A graph node: its position and, for a polygon vertex, (polygon, vertex).
-type Node = ([f64; 2], Option<(usize, usize)>);
-
-/// Dijkstra over the tangent visibility graph: nodes are start, goal and
-/// the polygon vertices not buried in another polygon; an edge joins two
-/// nodes when the segment is tangent to the polygon at each vertex end (a
-/// shortest path only bends around a vertex it wraps) and enters no
-/// polygon. Exact for polygonal obstacles, overlapping ones included.
-fn visibility_search(
-    polys: &[ConvexPoly],
-    start: [f64; 2],
-    goal: [f64; 2],
-) -> Option<(f64, Vec<[f64; 2]>)> {
-    // (position, Some((polygon, vertex)) for polygon vertices)
-    let mut nodes: Vec<Node> = vec![(start, None), (goal, None)];
-    for (pi, p) in polys.iter().enumerate() {
-        for (vi, &v) in p.v.iter().enumerate() {
-            let buried = polys
-                .iter()
-                .enumerate()
-                .any(|(qi, q)| qi != pi && q.strictly_contains(v));
-            if !buried {
-                nodes.push((v, Some((pi, vi))));
-            }
-        }
-    }
-    let tangent = |node: &Node, w: [f64; 2]| -> bool {
-        let Some((pi, vi)) = node.1 else { return true };
-        let p = &polys[pi];
-        let m = p.v.len();
-        let u = node.0;
-        let (prev, next) = (p.v[(vi + m - 1) % m], p.v[(vi + 1) % m]);
-        let c1 = cross(u, w, prev);
-        let c2 = cross(u, w, next);
-        let tol = 1e-12;
-        !((c1 > tol && c2 < -tol) || (c1 < -tol && c2 > tol))
-    };
-    let visible = |a: [f64; 2], b: [f64; 2]| polys.iter().all(|p| !p.segment_enters(a, b));
-    let len = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
-
-    let count = nodes.len();
-    let mut dist = vec![f64::INFINITY; count];
-    let mut prev = vec![usize::MAX; count];
-    let mut done = vec![false; count];
-    let mut heap = BinaryHeap::new();
-    dist[0] = 0.0;
-    heap.push(Item { dist: 0.0, node: 0 });
-    // Edges are found lazily when a node is settled: most nodes far from
-    // the optimum are never expanded.
-    while let Some(Item { dist: d, node: a }) = heap.pop() {
-        if done[a] {
-            continue;
-        }
-        done[a] = true;
-        if a == 1 {
-            break;
-        }
-        let pa = nodes[a].0;
-        for b in 0..count {
-            if done[b] || b == a {
-                continue;
-            }
-            let pb = nodes[b].0;
-            let nd = d + len(pa, pb);
-            if nd >= dist[b] {
-                continue;
-            }
-            if tangent(&nodes[a], pb) && tangent(&nodes[b], pa) && visible(pa, pb) {
-                dist[b] = nd;
-                prev[b] = a;
-                heap.push(Item { dist: nd, node: b });
-            }
-        }
-    }
-    if !dist[1].is_finite() {
-        return None;
-    }
-    let mut path = vec![goal];
-    let mut k = 1;
-    while prev[k] != usize::MAX {
-        k = prev[k];
-        path.push(nodes[k].0);
-    }
-    path.reverse();
-    Some((dist[1], path))
 }
 
 #[cfg(test)]
