@@ -1,8 +1,8 @@
 //! Keeps a command-line tool's usage block (its module docs) and its
-//! `--help` in step: each tool's unit tests pass its clap command and its
-//! own source to [`check`].
+//! `--help` in step: each tool's unit tests call [`check`] with its clap
+//! parser type and its own source.
 
-use clap::{Arg, Command};
+use clap::{Arg, Command, CommandFactory};
 use std::collections::BTreeSet;
 
 /// The `--long` options of `cmd` and of its subcommands, without clap's
@@ -92,9 +92,18 @@ fn help_problems(cmd: &Command, path: &str, found: &mut Vec<String>) {
 }
 
 /// Panics with every [`problems`] entry.
-pub fn check(cmd: &Command, source: &str) {
+pub fn check_command(cmd: &Command, source: &str) {
     let found = problems(cmd, source);
     assert!(found.is_empty(), "{}:\n  {}", cmd.get_name(), found.join("\n  "));
+}
+
+/// The whole test of a tool's command line: clap's own consistency checks
+/// (`Command::debug_assert`) on `C`'s command, then [`check_command`]
+/// against the usage block in `source` (the tool's source, through
+/// `include_str!`).
+pub fn check<C: CommandFactory>(source: &str) {
+    C::command().debug_assert();
+    check_command(&C::command(), source);
 }
 
 #[cfg(test)]
@@ -120,7 +129,7 @@ mod tests {
 
     #[test]
     fn a_complete_usage_block_passes() {
-        check(&tool(), "//! tool [--steps N] [--out FILE] [--quick]\n//! tool run --seed S; tool --help");
+        check_command(&tool(), "//! tool [--steps N] [--out FILE] [--quick]\n//! tool run --seed S; tool --help");
     }
 
     #[test]

@@ -200,16 +200,10 @@ fn main() {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
 
     #[test]
-    fn the_command_is_consistent() {
-        Args::command().debug_assert();
-    }
-
-    #[test]
-    fn usage_block_and_help_agree() {
-        pro_dueling::cli_doc::check(&Args::command(), include_str!("bench_sim.rs"));
+    fn command_and_usage_block_agree() {
+        pro_dueling::cli_doc::check::<Args>(include_str!("bench_sim.rs"));
     }
 
     #[test]

@@ -471,7 +471,6 @@ fn main() {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
 
     fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
         let all = std::iter::once("pd_report").chain(args.iter().copied()).map(OsString::from);
@@ -479,13 +478,8 @@ mod tests {
     }
 
     #[test]
-    fn the_command_is_consistent() {
-        Cli::command().debug_assert();
-    }
-
-    #[test]
-    fn usage_block_and_help_agree() {
-        pro_dueling::cli_doc::check(&Cli::command(), include_str!("pd_report.rs"));
+    fn command_and_usage_block_agree() {
+        pro_dueling::cli_doc::check::<Cli>(include_str!("pd_report.rs"));
     }
 
     #[test]

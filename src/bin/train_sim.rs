@@ -722,7 +722,6 @@ fn main() {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
 
     fn parse(args: &[&str]) -> Result<Command, clap::Error> {
         Cli::try_parse_from(std::iter::once("pd_train_sim").chain(args.iter().copied())).map(|c| c.command)
@@ -737,13 +736,8 @@ mod tests {
     }
 
     #[test]
-    fn the_command_is_consistent() {
-        Cli::command().debug_assert();
-    }
-
-    #[test]
-    fn usage_block_and_help_agree() {
-        pro_dueling::cli_doc::check(&Cli::command(), include_str!("train_sim.rs"));
+    fn command_and_usage_block_agree() {
+        pro_dueling::cli_doc::check::<Cli>(include_str!("train_sim.rs"));
     }
 
     #[test]

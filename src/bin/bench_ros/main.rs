@@ -130,21 +130,15 @@ fn print_report(opts: &BenchOptions, r: &BenchReport) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
 
     fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
         Cli::try_parse_from(std::iter::once("bench_ros").chain(args.iter().copied()))
     }
 
     #[test]
-    fn the_command_is_consistent() {
-        Cli::command().debug_assert();
-    }
-
-    #[test]
-    fn usage_block_and_help_agree() {
+    fn command_and_usage_block_agree() {
         let docs = [include_str!("main.rs"), include_str!("harness.rs")].concat();
-        pro_dueling::cli_doc::check(&Cli::command(), &docs);
+        pro_dueling::cli_doc::check::<Cli>(&docs);
     }
 
     #[test]
