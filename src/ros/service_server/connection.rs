@@ -159,7 +159,7 @@ fn closed(e: &io::Error) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::gazebo_msgs::{GetModelState, GetModelStateReq, GetModelStateRes};
+    use crate::ros::gazebo_msgs::{GetModelState, GetModelStateReq, GetModelStateRes};
     use super::super::test_client::{answer, at_eof, client_header, handler, read_reply_header, request, NAME};
     use super::super::wire::encode_header;
     use super::*;
