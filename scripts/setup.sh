@@ -13,6 +13,9 @@ packages=(
   ros-tf2-msgs ros-visualization-msgs ros-rosgraph-msgs
   python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-std-msgs
   python3-std-srvs python3-tf2-msgs python3-visualization-msgs python3-rosgraph-msgs
+  # catkin workspaces (tests/catkin_workspace.sh): catkin_make, rostest's
+  # CMake macros (add_rostest), catkin-tools (catkin build), catkin_lint
+  catkin librostest-dev catkin-tools catkin-lint
   # physics, robot description tools, visualisation, off-screen screenshots
   libbullet-dev pkg-config g++ liburdfdom-tools rviz xvfb imagemagick
   # fonts for plot labels
