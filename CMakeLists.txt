@@ -70,6 +70,13 @@ foreach(_i RANGE 0 ${_pd_last} 2)
     RENAME ${_node_name})
 endforeach()
 
+# cargo by the package's real path: a workspace usually holds a symlink to
+# the checkout (src/pro_dueling -> ...), and cargo keys its fingerprints on
+# the manifest's path as given, so the symlinked path would rebuild the
+# crate (every binary, 20+ minutes here) in a target folder shared with a
+# build from the checkout.
+get_filename_component(_pd_source_dir "${PROJECT_SOURCE_DIR}" REALPATH)
+
 # cargo decides what is out of date, so the target always runs (a no-op
 # build takes about a second). The message generator (rosrust_msg) reads
 # Debian's definitions from /usr and ours from msg_defs/ (.cargo/config.toml).
@@ -81,10 +88,10 @@ endforeach()
 add_custom_target(pro_dueling_cargo ALL
   COMMAND ${CMAKE_COMMAND} -E env --unset=ROS_PACKAGE_PATH --unset=PKG_CONFIG_PATH CMAKE_PREFIX_PATH=/usr
     CARGO_TARGET_DIR=${PRO_DUELING_CARGO_TARGET_DIR}
-    ${PRO_DUELING_CARGO} build --release --bins --manifest-path "${PROJECT_SOURCE_DIR}/Cargo.toml"
+    ${PRO_DUELING_CARGO} build --release --bins --manifest-path "${_pd_source_dir}/Cargo.toml"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${_pd_devel_bin}"
   ${_pd_copy_commands}
-  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  WORKING_DIRECTORY "${_pd_source_dir}"
   COMMENT "pro_dueling: cargo build --release; nodes ${_pd_node_names} in ${_pd_devel_bin}"
   VERBATIM)
 
