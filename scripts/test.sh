@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets everything up (Debian packages, release build) and runs every test:
-# the unit tests (cargo test, no ROS master needed) and the rostest
-# integration tests (each starts and stops its own master).
+# the unit tests (cargo test, no ROS master needed), the rostest
+# integration tests (each starts and stops its own master), the Python
+# tests, the start-up test and the catkin workspace test.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -49,8 +50,19 @@ else
   start_passed=0; start_failed=1
 fi
 
-total_passed=$((cargo_passed + ros_passed + py_passed + start_passed))
-total_failed=$((cargo_failed + ros_failed + py_failed + start_failed))
-echo "cargo: ${cargo_passed} passed, ${cargo_failed} failed; rostest: ${ros_passed} passed, ${ros_failed} failed; python: ${py_passed} passed, ${py_failed} failed; start-up: ${start_passed} passed, ${start_failed} failed"
+# The catkin workspace test (tests/catkin_workspace.sh: catkin_make, install,
+# run_tests of three rostests, catkin build, catkin_lint; about 2 minutes
+# with target/ current), counted by its checks; no count is a failure.
+echo "== catkin workspace =="
+bash tests/catkin_workspace.sh 2>&1 | tee "$logs/catkin_workspace.log"
+catkin_rc=${PIPESTATUS[0]}
+catkin_passed=$(sed -n 's/^catkin_workspace: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' "$logs/catkin_workspace.log" | tail -1)
+catkin_failed=$(sed -n 's/^catkin_workspace: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' "$logs/catkin_workspace.log" | tail -1)
+catkin_passed=${catkin_passed:-0}; catkin_failed=${catkin_failed:-0}
+if [[ $catkin_rc -ne 0 && $catkin_failed -eq 0 ]] || [[ $catkin_passed -eq 0 && $catkin_failed -eq 0 ]]; then catkin_failed=1; fi
+
+total_passed=$((cargo_passed + ros_passed + py_passed + start_passed + catkin_passed))
+total_failed=$((cargo_failed + ros_failed + py_failed + start_failed + catkin_failed))
+echo "cargo: ${cargo_passed} passed, ${cargo_failed} failed; rostest: ${ros_passed} passed, ${ros_failed} failed; python: ${py_passed} passed, ${py_failed} failed; start-up: ${start_passed} passed, ${start_failed} failed; catkin: ${catkin_passed} passed, ${catkin_failed} failed"
 echo "tests: ${total_passed} passed, ${total_failed} failed"
 [[ $total_failed -eq 0 && $total_passed -gt 0 ]]
