@@ -13,8 +13,8 @@
 #     sourced), pd_train_sim with no ROS environment at all;
 #   - catkin_make run_tests: the rostests given (default: the three that
 #     came after the catkin support, gym, persistent_service and
-#     moving_obstacles; `--rostests all` runs every tests/*.test, about
-#     MEASURED below), judged by catkin_test_results and one result file each;
+#     moving_obstacles; `--rostests all` runs every tests/*.test: 231 s here for
+#     the 15, against 51 s for the three), judged by catkin_test_results and one result file each;
 #   - catkin build (catkin-tools) in a second workspace: the nodes in its
 #     devel space, roslaunch resolves them there, a 2-episode launch;
 #   - catkin_lint -W2: no errors and no warnings.
