@@ -58,18 +58,22 @@ struct Args {
     /// Extra moving obstacles of each world's second measurement (0: no second measurement)
     #[arg(long, value_name = "N", default_value_t = 10)]
     moving: usize,
-    /// Package folder (config/, urdf/, worlds/, models/)
-    #[arg(long, value_name = "PACKAGE_DIR", default_value = env!("CARGO_MANIFEST_DIR"))]
-    root: PathBuf,
+    /// Package folder (config/, urdf/, worlds/, models/) [default: found at run time, as the nodes find it]
+    #[arg(long, value_name = "PACKAGE_DIR")]
+    root: Option<PathBuf>,
 }
 
 fn run() -> Result<()> {
     let args = Args::parse();
-    let robot_path = args.root.join("urdf/pro_dueling_burger.urdf");
+    let root = match args.root.clone() {
+        Some(root) => root,
+        None => pro_dueling::model::package_root().context("the package folder (--root)")?,
+    };
+    let robot_path = root.join("urdf/pro_dueling_burger.urdf");
     let robot =
         load_robot(&robot_path).with_context(|| format!("loading {}", robot_path.display()))?;
-    let tasks = load_tasks(&args.root.join("config/tasks.yaml"))?;
-    let search = ModelSearchPath::new(vec![args.root.join("models")], vec![args.root.clone()]);
+    let tasks = load_tasks(&root.join("config/tasks.yaml"))?;
+    let search = ModelSearchPath::new(vec![root.join("models")], vec![root.clone()]);
     println!(
         "bench_sim: {} control steps of {CONTROL_PERIOD} s per world, physics {} Hz, one thread",
         args.steps, args.rate
@@ -91,7 +95,7 @@ fn run() -> Result<()> {
         if args.world.as_deref().is_some_and(|w| w != task.name) {
             continue;
         }
-        let mut world = load_world(&task.world_path(&args.root), &search)?;
+        let mut world = load_world(&task.world_path(&root), &search)?;
         world.models.extend(task.obstacles.iter().map(|o| o.to_world_model()));
         measure(&args, &robot, task, &task.name, &world)?;
         if args.moving > 0 {
@@ -210,7 +214,7 @@ mod tests {
     fn defaults_and_errors() {
         let a = Args::try_parse_from(["bench_sim"]).expect("no arguments parse");
         assert_eq!((a.steps, a.rate, a.moving, a.world), (20_000, 100.0, 10, None));
-        assert_eq!(a.root, PathBuf::from(env!("CARGO_MANIFEST_DIR")));
+        assert_eq!(a.root, None, "found at run time, not compiled in");
         let a = Args::try_parse_from(["bench_sim", "--steps", "5000", "--world", "mixed1", "--moving", "0"]).expect("parses");
         assert_eq!((a.steps, a.world.as_deref(), a.moving), (5000, Some("mixed1"), 0));
         for bad in [&["--step", "5"][..], &["--steps"], &["--rate", "fast"], &["mixed1"]] {

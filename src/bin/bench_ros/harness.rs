@@ -36,12 +36,12 @@ pub struct BenchOptions {
     /// Rounds; each round measures ping-pong, then lockstep
     #[arg(long, value_name = "N", default_value_t = 10)]
     pub rounds: usize,
-    /// World file for the sim node
-    #[arg(long, value_name = "FILE", default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/empty.world"))]
-    pub world: PathBuf,
-    /// URDF file for the sim node
-    #[arg(long, value_name = "FILE", default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/pro_dueling_burger.urdf"))]
-    pub robot: PathBuf,
+    /// World file for the sim node [default: worlds/empty.world of the package, found at run time]
+    #[arg(long, value_name = "FILE")]
+    pub world: Option<PathBuf>,
+    /// URDF file for the sim node [default: urdf/pro_dueling_burger.urdf of the package]
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
     /// Set `/use_sim_time` for the sim node, as `sim.launch` does (rosrust
     /// then subscribes the node to its own `/clock`); `--no-sim-time` does not.
     #[arg(long = "no-sim-time", action = clap::ArgAction::SetFalse, help = "Run the sim node with /use_sim_time false (sim.launch sets it true)")]
@@ -269,12 +269,15 @@ fn wait_until(what: &str, timeout: Duration, mut ok: impl FnMut() -> bool) -> Re
 }
 
 /// Runs the whole benchmark. `exe` is this binary (for `--echo`) and
-/// `sim_node` the sim node binary.
-pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchReport, RosError> {
+/// `sim_node` the sim node binary; `root` the package folder, for the
+/// default `--world` and `--robot`.
+pub fn run(opts: &BenchOptions, root: &Path, exe: &Path, sim_node: &Path) -> Result<BenchReport, RosError> {
+    let world = opts.world.clone().unwrap_or_else(|| root.join("worlds/empty.world"));
+    let robot = opts.robot.clone().unwrap_or_else(|| root.join("urdf/pro_dueling_burger.urdf"));
     let needed = if opts.ping_only.is_some() {
         vec![]
     } else {
-        vec![opts.world.as_path(), opts.robot.as_path(), sim_node]
+        vec![world.as_path(), robot.as_path(), sim_node]
     };
     for f in needed {
         if !f.is_file() {
@@ -312,8 +315,8 @@ pub fn run(opts: &BenchOptions, exe: &Path, sim_node: &Path) -> Result<BenchRepo
             Command::new(sim_node)
                 .arg("__name:=sim_node")
                 .arg("_mode:=lockstep")
-                .arg(format!("_world:={}", opts.world.display()))
-                .arg(format!("_robot:={}", opts.robot.display()))
+                .arg(format!("_world:={}", world.display()))
+                .arg(format!("_robot:={}", robot.display()))
                 .stdout(Stdio::null()),
         )?),
     };

@@ -42,7 +42,8 @@ fn run() -> Result<()> {
     }
     let exe = std::env::current_exe().context("cannot find this binary")?;
     let sim_node = cli.sim_node.unwrap_or_else(|| exe.with_file_name("pd_sim_node"));
-    let report = harness::run(&cli.opts, &exe, &sim_node)?;
+    let root = pro_dueling::model::package_root().context("the package folder (for the default --world and --robot)")?;
+    let report = harness::run(&cli.opts, &root, &exe, &sim_node)?;
     print_report(&cli.opts, &report);
     Ok(())
 }
@@ -147,8 +148,8 @@ mod tests {
         let o = &c.opts;
         assert_eq!((o.steps, o.warmup, o.rounds, o.sim_time, o.with_odom, o.ping_only), (1000, 100, 10, true, false, None));
         assert_eq!(o.command, (0.15, 0.75));
-        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-        assert_eq!((o.world.clone(), o.robot.clone()), (root.join("worlds/empty.world"), root.join("urdf/pro_dueling_burger.urdf")));
+        // The package's empty world and robot, found at run time (not compiled in).
+        assert_eq!((o.world.clone(), o.robot.clone()), (None, None));
         assert!(c.sim_node.is_none() && c.echo.is_none());
     }
 
