@@ -19,15 +19,24 @@ cargo_passed=$(grep -Eo '[0-9]+ passed' "$logs/cargo_test.log" | awk '{s+=$1} EN
 cargo_failed=$(grep -Eo '[0-9]+ failed' "$logs/cargo_test.log" | awk '{s+=$1} END {print s+0}')
 if [[ $cargo_rc -ne 0 && $cargo_failed -eq 0 ]]; then cargo_failed=1; fi
 
+# counts LOG PREFIX RC: the last "PREFIX: N passed, M failed" line of LOG
+# into $passed and $failed. A non-zero RC with no failure counted, or no
+# count at all, is one failure: never a silent pass.
+counts() {
+  local line
+  line="$(grep -E "^$2: [0-9]+ passed, [0-9]+ failed$" "$1" | tail -1 || true)"
+  passed="$(echo "$line" | sed -n 's/.*: \([0-9]*\) passed, .*/\1/p')"
+  failed="$(echo "$line" | sed -n 's/.* passed, \([0-9]*\) failed$/\1/p')"
+  passed=${passed:-0}; failed=${failed:-0}
+  if [[ $3 -ne 0 && $failed -eq 0 ]] || [[ $passed -eq 0 && $failed -eq 0 ]]; then failed=1; fi
+}
+
 # Always run (through bash, so a lost execute bit does not matter); a
 # missing script or one that prints no count is a failure, never a skip.
 echo "== rostest =="
 bash scripts/rostest.sh 2>&1 | tee "$logs/rostest.log"
-ros_rc=${PIPESTATUS[0]}
-ros_passed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' "$logs/rostest.log" | tail -1)
-ros_failed=$(sed -n 's/^rostest: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' "$logs/rostest.log" | tail -1)
-ros_passed=${ros_passed:-0}; ros_failed=${ros_failed:-0}
-if [[ $ros_rc -ne 0 && $ros_failed -eq 0 ]] || [[ $ros_passed -eq 0 && $ros_failed -eq 0 ]]; then ros_failed=1; fi
+counts "$logs/rostest.log" rostest "${PIPESTATUS[0]}"
+ros_passed=$passed; ros_failed=$failed
 
 # Python through scripts/env.sh, one test each: gazebo_msgs, and the
 # Python state and reward (python/pro_dueling/state.py) against the Rust
@@ -55,11 +64,8 @@ fi
 # with target/ current), counted by its checks; no count is a failure.
 echo "== catkin workspace =="
 bash tests/catkin_workspace.sh 2>&1 | tee "$logs/catkin_workspace.log"
-catkin_rc=${PIPESTATUS[0]}
-catkin_passed=$(sed -n 's/^catkin_workspace: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' "$logs/catkin_workspace.log" | tail -1)
-catkin_failed=$(sed -n 's/^catkin_workspace: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' "$logs/catkin_workspace.log" | tail -1)
-catkin_passed=${catkin_passed:-0}; catkin_failed=${catkin_failed:-0}
-if [[ $catkin_rc -ne 0 && $catkin_failed -eq 0 ]] || [[ $catkin_passed -eq 0 && $catkin_failed -eq 0 ]]; then catkin_failed=1; fi
+counts "$logs/catkin_workspace.log" catkin_workspace "${PIPESTATUS[0]}"
+catkin_passed=$passed; catkin_failed=$failed
 
 total_passed=$((cargo_passed + ros_passed + py_passed + start_passed + catkin_passed))
 total_failed=$((cargo_failed + ros_failed + py_failed + start_failed + catkin_failed))
