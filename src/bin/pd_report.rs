@@ -36,6 +36,7 @@
 //! also runs as a node of a launch file.
 
 use anyhow::{bail, Context, Result};
+use pro_dueling::input_file::{parse_error, read_text, Kind};
 use pro_dueling::report::{
     self, finish_run, markdown_tables, shortest_path, steps_table, write_figures, LoadedRun,
     PlannerOptions, ReportOptions, WorldMap2d,
@@ -157,8 +158,8 @@ fn without_ros_arguments(args: impl IntoIterator<Item = OsString>) -> impl Itera
 /// The report options of `--options`, or the defaults.
 fn report_options(file: Option<&Path>) -> Result<ReportOptions> {
     let Some(f) = file else { return Ok(ReportOptions::default()) };
-    let text = std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
-    serde_yaml_ng::from_str(&text).with_context(|| format!("parsing {}", f.display()))
+    let text = read_text(f, Kind::Yaml).with_context(|| format!("reading {}", f.display()))?;
+    serde_yaml_ng::from_str(&text).map_err(|e| anyhow::anyhow!("parsing {}: {}", f.display(), parse_error(&e.to_string())))
 }
 
 /// Waits until every run directory has a `summary.json` written at or after
@@ -244,9 +245,9 @@ fn task_map(pkg: &Path, opts: &TaskOptions, name: &str) -> Result<WorldMap2d> {
 /// A `world_2d.json` file, or else a task name.
 fn map_arg(pkg: &Path, opts: &TaskOptions, p: &Path) -> Result<WorldMap2d> {
     if p.is_file() {
-        let text =
-            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-        return serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()));
+        // world_2d.json is a small file of ours: the YAML cap bounds it too.
+        let text = read_text(p, Kind::Yaml).with_context(|| format!("reading {}", p.display()))?;
+        return serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("parsing {}: {}", p.display(), parse_error(&e.to_string())));
     }
     task_map(pkg, opts, &p.to_string_lossy())
 }
@@ -480,6 +481,22 @@ mod tests {
     #[test]
     fn command_and_usage_block_agree() {
         pro_dueling::cli_doc::check::<Cli>(include_str!("pd_report.rs"));
+    }
+
+    #[test]
+    fn a_broken_options_file_is_named_but_never_quoted() {
+        let dir = std::env::temp_dir().join(format!("pd_report_options_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("o.yaml");
+        std::fs::write(&f, "planner: \"root:hunter2:19000\"\n").unwrap();
+        let e = format!("{:#}", report_options(Some(&f)).unwrap_err());
+        assert!(e.contains(&f.display().to_string()) && !e.contains("hunter2"), "{e}");
+        std::fs::write(&f, "convergance: {}\n").unwrap();
+        let e = format!("{:#}", report_options(Some(&f)).unwrap_err());
+        // A misspelt key is a name: kept, so the user sees what to fix.
+        assert!(e.contains("convergance"), "{e}");
+        assert!(report_options(Some(&dir.join("missing.yaml"))).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -37,7 +37,7 @@ pub fn success_rate_last(successes: &[bool], n: usize) -> Option<f64> {
 
 /// Options of [`convergence_index`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ConvergenceOptions {
     /// Episodes in the window (default: 20).
     pub window: usize,

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 /// Everything the report layer can be told; loads from YAML/JSON with
 /// defaults for every field.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ReportOptions {
     /// Episode-of-convergence window and fraction (default: 90 % of 20).
     pub convergence: ConvergenceOptions,
@@ -25,7 +25,7 @@ pub struct ReportOptions {
 /// Options of the figures. The success figure's window and threshold line
 /// are the convergence window and fraction of [`ReportOptions`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct FigureOptions {
     /// Image size (default: 1400 x 800 px).
     pub size: PlotSize,

@@ -53,7 +53,7 @@ use std::f64::consts::PI;
 
 /// Options of [`shortest_path`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlannerOptions {
     /// Radius by which obstacles are grown, metres (default: 0.105, the
     /// footprint radius of a TurtleBot3 Burger).

@@ -443,7 +443,8 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Restored, RlError> {
     }
     let cfg = f.config()?;
     let state: CheckpointState =
-        serde_yaml_ng::from_str(f.meta("state")?).map_err(|e| ck_err(path, format!("state: {e}")))?;
+        serde_yaml_ng::from_str(f.meta("state")?)
+            .map_err(|e| ck_err(path, format!("state: {}", crate::input_file::parse_error(&e.to_string()))))?;
     let shape = cfg.agent.shape(cfg.state.dim(), cfg.actions.len());
     if shape != state.shape {
         return Err(ck_err(path, format!("network shape {:?} does not match the config's {shape:?}", state.shape)));
