@@ -485,13 +485,13 @@ fn train(a: &TrainArgs) -> Result<()> {
         sim_env: SimEnvConfig { reset_world: spec.is_dynamic(), ..SimEnvConfig::default() },
         random_tasks: a.random_tasks.as_deref(),
     };
-    // Ctrl-C (or a SIGTERM) ends the run after the episode, with a
-    // checkpoint that --resume continues from.
+    // Ctrl-C (or a SIGTERM) ends the run: the episode in progress is
+    // dropped, the checkpoint of the ones before is what --resume continues.
     let stop = std::sync::Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(sig, stop.clone()).context("cannot install the signal handler")?;
     }
-    let console = &mut train::Stdout { stop: Some(stop.clone()) };
+    let console = &mut train::Stdout;
     let plan = RunPlan {
         root: root().to_path_buf(),
         task: spec.clone(),

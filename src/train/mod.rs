@@ -18,7 +18,7 @@
 //! stdout). Both callers therefore write the same run directory, row for
 //! row; `tests/train.test` checks that the episodes are the same too.
 
-use crate::model::{self, ModelSearchPath, TaskSpec, World};
+use crate::model::{self, ModelSearchPath, TaskSpec};
 use crate::report::{self, RunDir, WorldMap2d};
 use crate::rl::{self, Algorithm, EvalResult, RewardKind, RlConfig, RlError, RobotEnv, RunEnd, Task, Trainer};
 use anyhow::{bail, Context};
@@ -42,10 +42,7 @@ pub trait Console {
 
 /// Lines to stdout (warnings to stderr), for command-line tools.
 #[derive(Debug, Default)]
-pub struct Stdout {
-    /// Set (by a signal handler, say) to end the run after the episode.
-    pub stop: Option<std::sync::Arc<AtomicBool>>,
-}
+pub struct Stdout;
 
 impl Console for Stdout {
     fn info(&mut self, line: &str) {
@@ -54,10 +51,6 @@ impl Console for Stdout {
 
     fn warn(&mut self, line: &str) {
         eprintln!("warning: {line}");
-    }
-
-    fn stop_requested(&mut self) -> bool {
-        self.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed))
     }
 }
 
@@ -153,8 +146,6 @@ pub struct TrainingRun {
     run: RunDir,
     dir: PathBuf,
     episodes: u32,
-    world: World,
-    robot_radius: f64,
     /// Episodes and steps the run had when this process took it over.
     steps_before: u64,
     train_wall_s: f64,
@@ -204,8 +195,6 @@ impl TrainingRun {
             run,
             dir: plan.run_dir,
             episodes: plan.episodes,
-            world,
-            robot_radius,
             steps_before,
             train_wall_s: 0.0,
         })
@@ -217,24 +206,6 @@ impl TrainingRun {
 
     pub fn trainer_mut(&mut self) -> &mut Trainer {
         &mut self.trainer
-    }
-
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
-    /// Episodes the run is to have.
-    pub fn episodes(&self) -> u32 {
-        self.episodes
-    }
-
-    /// The task's world, as loaded for the run's map.
-    pub fn world(&self) -> &World {
-        &self.world
-    }
-
-    pub fn robot_radius(&self) -> f64 {
-        self.robot_radius
     }
 
     /// Trains until the run has `until` episodes (at most the plan's),
