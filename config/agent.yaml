@@ -32,6 +32,7 @@ agent:
   batch_size: 128              # Table II "number of learning experiences per round"
   learning_starts: 128         # learn once the buffer holds one batch
   learn_every: 1               # one learning step per control step
+  gradient_steps: 1            # gradient steps (batches) per learning step
   target_update_every: 1000    # learning steps between target-network copies
   target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
   n_step: 3                    # NOT THE PAPER'S (1): 3-step returns (Hessel et al. 2018)

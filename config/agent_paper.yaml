@@ -29,6 +29,7 @@ agent:
   batch_size: 128              # Table II "number of learning experiences per round"
   learning_starts: 128         # learn once the buffer holds one batch
   learn_every: 1               # one learning step per control step
+  gradient_steps: 1            # gradient steps (batches) per learning step
   target_update_every: 1000    # learning steps between target-network copies
   target_tau: 1.0              # hard copies
   n_step: 1                    # one-step Q-learning

@@ -114,6 +114,11 @@ pub struct AgentConfig {
     pub learning_starts: usize,
     /// One learning step every this many environment steps (default: `1`).
     pub learn_every: u64,
+    /// Gradient steps (each on its own sampled batch) in every learning step
+    /// (default: `1`; stable-baselines3 calls it `gradient_steps`). The
+    /// target period, beta's annealing and `learn_steps` count gradient
+    /// steps. The paper gives no value.
+    pub gradient_steps: u32,
     /// Copy the online network into the target network every this many
     /// learning steps (default: `1000`, 2.5 full-length episodes; the paper
     /// gives no value). Measured in-process on the discrete world (200
@@ -155,6 +160,7 @@ impl Default for AgentConfig {
             batch_size: 128,
             learning_starts: 128,
             learn_every: 1,
+            gradient_steps: 1,
             target_update_every: 1000,
             target_tau: 1.0,
             n_step: 1,
@@ -179,6 +185,13 @@ impl AgentConfig {
         }
         if self.learn_every == 0 {
             return Err(RlError::config("agent.learn_every", self.learn_every, "must be > 0"));
+        }
+        if !(1..=MAX_GRADIENT_STEPS).contains(&self.gradient_steps) {
+            return Err(RlError::config(
+                "agent.gradient_steps",
+                self.gradient_steps,
+                "must be in 1..=64 (MAX_GRADIENT_STEPS)",
+            ));
         }
         if self.target_update_every == 0 {
             return Err(RlError::config(
@@ -235,6 +248,9 @@ impl AgentConfig {
 
 /// Largest `agent.n_step`.
 pub const MAX_N_STEP: usize = 32;
+
+/// Largest `agent.gradient_steps`.
+pub const MAX_GRADIENT_STEPS: u32 = 64;
 
 /// The steps of the current episode whose n-step transition is not complete
 /// yet, oldest first (a ring of at most `n` entries, allocated once).
@@ -520,12 +536,36 @@ impl Agent {
             && self.counters.env_steps % self.cfg.learn_every == 0
     }
 
-    /// One learning step (sample, update, priorities, target copy) if the
-    /// buffer holds `learning_starts` transitions and the step is due.
+    /// One learning step if the buffer holds `learning_starts` transitions
+    /// and the step is due: `gradient_steps` times sample, update,
+    /// priorities and (when due) the target copy. The stats are the mean
+    /// over the gradient steps.
     pub fn learn(&mut self) -> Result<Option<LearnStats>, RlError> {
         if !self.ready_to_learn() {
             return Ok(None);
         }
+        let n = self.cfg.gradient_steps;
+        if n == 1 {
+            return self.gradient_step().map(Some);
+        }
+        let (mut loss, mut grad_norm, mut mean_q) = (0.0f64, 0.0f64, 0.0f64);
+        for _ in 0..n {
+            let s = self.gradient_step()?;
+            loss += s.loss as f64;
+            grad_norm += s.grad_norm;
+            mean_q += s.mean_q as f64;
+        }
+        let k = n as f64;
+        Ok(Some(LearnStats {
+            loss: (loss / k) as f32,
+            grad_norm: grad_norm / k,
+            mean_q: (mean_q / k) as f32,
+        }))
+    }
+
+    /// One gradient step: sample a batch, update, write its priorities back
+    /// and copy the target when due.
+    fn gradient_step(&mut self) -> Result<LearnStats, RlError> {
         let beta = self.beta();
         self.replay.sample(beta, &mut self.rng, &mut self.batch);
         let stats = self.learner.step(&self.batch);
@@ -545,7 +585,7 @@ impl Agent {
                 self.learner.soft_update_target(self.cfg.target_tau as f32);
             }
         }
-        Ok(Some(stats))
+        Ok(stats)
     }
 
     /// Marks the end of an episode: stores the n-step transitions still
@@ -626,6 +666,40 @@ mod tests {
         }
         assert_eq!(a.counters().learn_steps, 5);
         assert_eq!(a.online().params(), a.target().params());
+    }
+
+    /// `gradient_steps: k` takes k gradient steps per learning step, each
+    /// counted (target period, beta) as one learning step.
+    #[test]
+    fn gradient_steps_count_as_learning_steps() {
+        let s = [0.1f32, 0.2, 0.3];
+        let filled = |k: u32| {
+            let mut a = Agent::new(AgentConfig { gradient_steps: k, ..small(Algorithm::ProDueling) }, 3, 2).unwrap();
+            for i in 0..8 {
+                a.observe(&s, i % 2, 1.0, &s, i == 7).unwrap();
+            }
+            a
+        };
+        // Target copy every 5 learning steps (small()): 5 gradient steps in
+        // one learning step end on a copy, 3 do not.
+        let mut five = filled(5);
+        let beta0 = five.beta();
+        let stats = five.learn().unwrap().expect("due");
+        assert!(stats.loss.is_finite() && stats.grad_norm > 0.0);
+        assert_eq!(five.counters().learn_steps, 5);
+        assert!(five.beta() > beta0);
+        assert_eq!(five.online().params(), five.target().params());
+        let mut three = filled(3);
+        three.learn().unwrap().expect("due");
+        assert_eq!(three.counters().learn_steps, 3);
+        assert_ne!(three.online().params(), three.target().params());
+        // One gradient step is not three: the networks differ.
+        let mut one = filled(1);
+        one.learn().unwrap().expect("due");
+        assert_ne!(one.online().params(), three.online().params());
+        for bad in [0, MAX_GRADIENT_STEPS + 1] {
+            assert!(Agent::new(AgentConfig { gradient_steps: bad, ..Default::default() }, 3, 2).is_err(), "k {bad}");
+        }
     }
 
     /// Stored transitions in slot order: (state[0], action, reward, next[0], terminal, horizon).
