@@ -23,11 +23,13 @@
 
 use super::convert::{pose_from_pose2, isometry_from_pose, secs_from_time};
 use super::gazebo_msgs::{ModelState, SetModelState, SetModelStateReq, SpawnModel, SpawnModelReq};
+use super::service_client::{CallError, CallOptions, ServiceTarget};
 use crate::model::Pose2;
 use crate::rl::{EnvError, Observation, RobotEnv};
 use rosrust_msg::geometry_msgs::Twist;
 use rosrust_msg::nav_msgs::Odometry;
 use rosrust_msg::sensor_msgs::LaserScan;
+use rosrust::ServicePair;
 use rosrust_msg::std_srvs::{Empty, EmptyReq};
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
@@ -182,6 +184,18 @@ fn backend(message: String) -> EnvError {
     EnvError::Backend { backend: "ros".into(), message }
 }
 
+/// A failed service call as the learner sees it: a timeout stays one (the
+/// trainer gives the episode up and waits for the simulator).
+fn env_error(e: CallError) -> EnvError {
+    match e {
+        CallError::Timeout { service, waited_s, last } => {
+            EnvError::Timeout { what: format!("service {service} ({last})"), waited_s }
+        }
+        CallError::Stopped { .. } => backend("ROS is shutting down".into()),
+        e => backend(e.to_string()),
+    }
+}
+
 fn near(a: Pose2, b: Pose2, tol: f64) -> bool {
     let dyaw = crate::sim::wrap_angle(a.yaw - b.yaw);
     (a.x - b.x).abs() <= tol && (a.y - b.y).abs() <= tol && dyaw.abs() <= tol
@@ -227,35 +241,56 @@ impl RosEnv {
         format!("{}/{}", self.cfg.gazebo_ns.trim_end_matches('/'), name)
     }
 
+    /// Bounds for one service call: each attempt to reach the service
+    /// within `warn_after_s` (a warning naming the service after a failed
+    /// one), the whole call within `give_up_after_s`.
+    fn call_options(&self) -> CallOptions {
+        let warn = Duration::from_secs_f64(self.cfg.warn_after_s.max(0.05));
+        CallOptions {
+            attempt_timeout: warn,
+            give_up_after: Duration::from_secs_f64(self.cfg.give_up_after_s.max(0.05)),
+            warn_every: Some(warn),
+        }
+    }
+
+    /// Calls the simulator's service `gazebo/NAME` through our bounded
+    /// client (`service_client`), not rosrust's: rosrust's retries a failed
+    /// connection for 32.8 s without noticing a shutdown.
+    fn call<T: ServicePair>(&self, name: &str, req: &T::Request) -> Result<T::Response, EnvError> {
+        let target = ServiceTarget::new(&self.service(name)).map_err(|e| backend(e.to_string()))?;
+        target.call::<T>(req, &self.call_options(), &rosrust::is_ok).map_err(env_error)
+    }
+
     /// Waits (with a warning every `warn_after_s`) until the simulator's
     /// services answer; gives up after `give_up_after_s`.
     pub fn wait_for_simulator(&self) -> Result<(), EnvError> {
         let name = self.service("set_model_state");
+        let target = ServiceTarget::new(&name).map_err(|e| backend(e.to_string()))?;
         let t0 = Instant::now();
         loop {
             let left = self.cfg.give_up_after_s - t0.elapsed().as_secs_f64();
             if left <= 0.0 {
                 return Err(EnvError::Timeout { what: format!("service {name}"), waited_s: self.cfg.give_up_after_s });
             }
+            // One warning per slice, this one (the client's own are off).
             let slice = Duration::from_secs_f64(self.cfg.warn_after_s.min(left).max(0.05));
-            if rosrust::wait_for_service(&name, Some(slice)).is_ok() {
-                return Ok(());
+            let opts = CallOptions { attempt_timeout: slice, give_up_after: slice, warn_every: None };
+            match target.probe(&opts, &rosrust::is_ok) {
+                Ok(()) => return Ok(()),
+                Err(CallError::Timeout { last, .. }) => {
+                    rosrust::ros_warn!(
+                        "train_node: no simulator: service {} has not answered for {:.0} s ({}; is sim_node running?)",
+                        name,
+                        t0.elapsed().as_secs_f64(),
+                        last
+                    );
+                }
+                Err(e) => return Err(env_error(e)),
             }
-            if !rosrust::is_ok() {
-                return Err(backend("ROS is shutting down".into()));
-            }
-            rosrust::ros_warn!(
-                "train_node: no simulator: service {} has not answered for {:.0} s (is sim_node running?)",
-                name,
-                t0.elapsed().as_secs_f64()
-            );
         }
     }
 
     fn set_model_state(&self, model: &str, pose: Pose2, z: f64) -> Result<bool, EnvError> {
-        let name = self.service("set_model_state");
-        let client = rosrust::client::<SetModelState>(&name)
-            .map_err(|e| backend(format!("service {name}: {e}")))?;
         let mut p = pose_from_pose2(pose);
         p.position.z = z;
         let req = SetModelStateReq {
@@ -266,22 +301,12 @@ impl RosEnv {
                 reference_frame: "world".into(),
             },
         };
-        match client.req(&req) {
-            Ok(Ok(res)) => Ok(res.success),
-            Ok(Err(e)) => Err(backend(format!("{name} refused: {e}"))),
-            Err(e) => Err(backend(format!("{name} failed: {e}"))),
-        }
+        Ok(self.call::<SetModelState>("set_model_state", &req)?.success)
     }
 
     /// Calls one of the simulator's `std_srvs/Empty` services (`gazebo/NAME`).
     fn call_empty(&self, name: &str) -> Result<(), EnvError> {
-        let name = self.service(name);
-        let client = rosrust::client::<Empty>(&name).map_err(|e| backend(format!("service {name}: {e}")))?;
-        client
-            .req(&EmptyReq {})
-            .map_err(|e| backend(format!("{name} failed: {e}")))?
-            .map_err(|e| backend(format!("{name} refused: {e}")))?;
-        Ok(())
+        self.call::<Empty>(name, &EmptyReq {}).map(drop)
     }
 
     fn place_goal(&mut self, goal: [f64; 2]) -> Result<(), EnvError> {
@@ -291,9 +316,6 @@ impl RosEnv {
         let model = self.cfg.goal_model.clone();
         let pose = Pose2::new(goal[0], goal[1], 0.0);
         if !self.set_model_state(&model, pose, 0.1)? {
-            let name = self.service("spawn_sdf_model");
-            let client = rosrust::client::<SpawnModel>(&name)
-                .map_err(|e| backend(format!("service {name}: {e}")))?;
             let xml = if self.cfg.goal_sdf.is_empty() { default_goal_sdf(&model) } else { self.cfg.goal_sdf.clone() };
             let mut initial_pose = pose_from_pose2(pose);
             initial_pose.position.z = 0.1;
@@ -304,11 +326,13 @@ impl RosEnv {
                 initial_pose,
                 reference_frame: "world".into(),
             };
-            match client.req(&req) {
-                Ok(Ok(res)) if res.success => {}
-                Ok(Ok(res)) => return Err(backend(format!("{name}: cannot spawn goal model '{model}': {}", res.status_message))),
-                Ok(Err(e)) => return Err(backend(format!("{name} refused: {e}"))),
-                Err(e) => return Err(backend(format!("{name} failed: {e}"))),
+            let res = self.call::<SpawnModel>("spawn_sdf_model", &req)?;
+            if !res.success {
+                return Err(backend(format!(
+                    "{}: cannot spawn goal model '{model}': {}",
+                    self.service("spawn_sdf_model"),
+                    res.status_message
+                )));
             }
         }
         self.goal_placed = Some(goal);

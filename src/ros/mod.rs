@@ -12,6 +12,7 @@ pub mod markers;
 pub mod navigate;
 pub mod params;
 pub mod publish;
+pub mod service_client;
 pub mod service_server;
 pub mod sim_node;
 pub mod throttle;

@@ -221,7 +221,16 @@ pub fn run() -> anyhow::Result<()> {
                 return Ok(());
             }
             Ok(_) => break,
-            Err(RlError::Env(e)) if rosrust::is_ok() => {
+            // Ctrl-C during an episode (or a service call): the episode in
+            // progress is dropped, as at any other stop.
+            Err(RlError::Env(_)) if !rosrust::is_ok() => {
+                rosrust::ros_warn!(
+                    "train_node: stopped after {} episodes; resume:=true continues from the checkpoint",
+                    run.trainer().episodes_done()
+                );
+                return Ok(());
+            }
+            Err(RlError::Env(e)) => {
                 // The simulator died or stalled mid-episode: that episode is
                 // not recorded; wait for the simulator and run it again.
                 rosrust::ros_err!(

@@ -1,9 +1,10 @@
-//! The ROS master client of the service server: `registerService` and
-//! `unregisterService` as XML-RPC calls over HTTP/1.0, with timeouts and a
-//! cap on the answer read.
+//! The ROS master client of the service server (`registerService`,
+//! `unregisterService`) and of the service client (`lookupService`):
+//! XML-RPC calls over HTTP/1.0, with timeouts (name resolution included) and
+//! a cap on the answer read.
 
 use std::io::{self, Read, Write};
-use std::net::{TcpStream, ToSocketAddrs};
+use std::net::TcpStream;
 use std::time::Duration;
 
 /// Connect, read and write timeout of each master call.
@@ -36,18 +37,29 @@ impl Registration {
     }
 }
 
+/// `lookupService`: the `rosrpc://host:port` URI of `service`'s provider,
+/// asked by `caller_id`; each step within `timeout`. An unknown service is
+/// an `Err` naming it (the master's "no provider").
+pub(crate) fn lookup_service(master_uri: &str, caller_id: &str, service: &str, timeout: Duration) -> Result<String, String> {
+    let args = [&caller_id.to_string(), &service.to_string()];
+    let (_, uri) = master_call(master_uri, "lookupService", &args, timeout)?;
+    if uri.is_empty() {
+        return Err(format!("the master has no URI for {service}"));
+    }
+    Ok(uri)
+}
+
 /// One XML-RPC call with string arguments to the master (HTTP/1.0 POST);
-/// returns the status message of a `[1, message, value]` answer.
-fn master_call(uri: &str, method: &str, args: &[&String], timeout: Duration) -> Result<String, String> {
+/// returns the status message and the value (as text) of a
+/// `[1, message, value]` answer.
+fn master_call(uri: &str, method: &str, args: &[&String], timeout: Duration) -> Result<(String, String), String> {
     let rest = uri.strip_prefix("http://").ok_or_else(|| format!("not an http:// URI: {uri}"))?;
     let (authority, path) = match rest.find('/') {
         Some(i) => (&rest[..i], &rest[i..]),
         None => (rest, "/"),
     };
-    let addr = authority
-        .to_socket_addrs()
-        .map_err(|e| format!("cannot resolve {authority}: {e}"))?
-        .next()
+    let addr = *crate::ros::service_client::resolve(authority, timeout)?
+        .first()
         .ok_or_else(|| format!("{authority} has no address"))?;
     let mut body = format!("<?xml version=\"1.0\"?>\n<methodCall><methodName>{method}</methodName><params>");
     for a in args {
@@ -99,7 +111,7 @@ fn http_complete(answer: &[u8]) -> bool {
         .is_some_and(|len| answer.len() >= end + 4 + len)
 }
 
-fn parse_master_answer(http: &str) -> Result<String, String> {
+fn parse_master_answer(http: &str) -> Result<(String, String), String> {
     let (head, body) = http.split_once("\r\n\r\n").ok_or("truncated HTTP answer")?;
     let status = head.lines().next().unwrap_or_default();
     if status.split_whitespace().nth(1) != Some("200") {
@@ -123,7 +135,7 @@ fn parse_master_answer(http: &str) -> Result<String, String> {
     let code = scalar(0).ok_or("XML-RPC answer without a status code")?;
     let message = scalar(1).unwrap_or_default();
     if code == "1" {
-        Ok(message)
+        Ok((message, scalar(2).unwrap_or_default()))
     } else {
         Err(format!("the master answered {code}: {message}"))
     }
@@ -142,7 +154,11 @@ mod tests {
     #[test]
     fn master_answers_are_parsed() {
         let ok = "HTTP/1.0 200 OK\r\nContent-Type: text/xml\r\n\r\n<?xml version='1.0'?>\n<methodResponse>\n<params>\n<param>\n<value><array><data>\n<value><int>1</int></value>\n<value><string>Registered [/sim] as provider of [/gazebo/x]</string></value>\n<value><int>1</int></value>\n</data></array></value>\n</param>\n</params>\n</methodResponse>\n";
-        assert_eq!(parse_master_answer(ok).unwrap(), "Registered [/sim] as provider of [/gazebo/x]");
+        let (message, value) = parse_master_answer(ok).unwrap();
+        assert_eq!(message, "Registered [/sim] as provider of [/gazebo/x]");
+        assert_eq!(value, "1");
+        let lookup = "HTTP/1.0 200 OK\r\n\r\n<methodResponse><params><param><value><array><data><value><int>1</int></value><value><string>rosrpc URI: [rosrpc://localhost:4321]</string></value><value><string>rosrpc://localhost:4321</string></value></data></array></value></param></params></methodResponse>";
+        assert_eq!(parse_master_answer(lookup).unwrap().1, "rosrpc://localhost:4321");
         let refused = "HTTP/1.0 200 OK\r\n\r\n<methodResponse><params><param><value><array><data><value><i4>-1</i4></value><value>caller_api must be a URI</value><value><int>0</int></value></data></array></value></param></params></methodResponse>";
         let e = parse_master_answer(refused).unwrap_err();
         assert_eq!(e, "the master answered -1: caller_api must be a URI");

@@ -51,10 +51,10 @@
 //! the ROS master over XML-RPC).
 
 mod connection;
-mod master;
+pub(crate) mod master;
 #[cfg(test)]
 mod test_client;
-mod wire;
+pub(crate) mod wire;
 
 use connection::{serve_connection, Context};
 use master::Registration;

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 /// Fills `buf` by `deadline` (`None`: no limit). End of stream is
 /// `UnexpectedEof`, the deadline `TimedOut`.
-pub(super) fn read_exact_by(stream: &mut TcpStream, buf: &mut [u8], deadline: Option<Instant>) -> io::Result<()> {
+pub(crate) fn read_exact_by(stream: &mut TcpStream, buf: &mut [u8], deadline: Option<Instant>) -> io::Result<()> {
     let mut got = 0;
     while got < buf.len() {
         let timeout = match deadline {
@@ -39,7 +39,7 @@ pub(super) fn read_exact_by(stream: &mut TcpStream, buf: &mut [u8], deadline: Op
 
 /// Reads `len` bytes, growing the buffer as they arrive (a claimed length
 /// is not allocated before the bytes are there).
-pub(super) fn read_body(stream: &mut TcpStream, len: usize, deadline: Option<Instant>) -> io::Result<Vec<u8>> {
+pub(crate) fn read_body(stream: &mut TcpStream, len: usize, deadline: Option<Instant>) -> io::Result<Vec<u8>> {
     const CHUNK: usize = 64 * 1024;
     let mut body = Vec::with_capacity(len.min(CHUNK));
     while body.len() < len {
@@ -53,7 +53,7 @@ pub(super) fn read_body(stream: &mut TcpStream, len: usize, deadline: Option<Ins
 
 /// Reads a connection header; `InvalidData` (with a message fit for the
 /// client) if it is over `max` bytes or malformed.
-pub(super) fn read_header(stream: &mut TcpStream, max: u32, deadline: Instant) -> io::Result<HashMap<String, String>> {
+pub(crate) fn read_header(stream: &mut TcpStream, max: u32, deadline: Instant) -> io::Result<HashMap<String, String>> {
     let mut len = [0u8; 4];
     read_exact_by(stream, &mut len, Some(deadline))?;
     let len = u32::from_le_bytes(len);
@@ -68,7 +68,7 @@ pub(super) fn read_header(stream: &mut TcpStream, max: u32, deadline: Instant) -
 }
 
 /// Parses header fields: each a 4-byte length and `key=value`.
-pub(super) fn parse_header(mut data: &[u8]) -> io::Result<HashMap<String, String>> {
+pub(crate) fn parse_header(mut data: &[u8]) -> io::Result<HashMap<String, String>> {
     let bad = |m: &str| io::Error::new(io::ErrorKind::InvalidData, format!("malformed connection header: {m}"));
     let mut fields = HashMap::new();
     while !data.is_empty() {
@@ -88,7 +88,7 @@ pub(super) fn parse_header(mut data: &[u8]) -> io::Result<HashMap<String, String
     Ok(fields)
 }
 
-pub(super) fn encode_header(fields: &[(&str, &str)]) -> Vec<u8> {
+pub(crate) fn encode_header(fields: &[(&str, &str)]) -> Vec<u8> {
     let mut out = vec![0u8; 4];
     for (k, v) in fields {
         let n = (k.len() + 1 + v.len()) as u32;
@@ -102,12 +102,12 @@ pub(super) fn encode_header(fields: &[(&str, &str)]) -> Vec<u8> {
     out
 }
 
-pub(super) fn write_header(stream: &mut TcpStream, fields: &[(&str, &str)]) -> io::Result<()> {
+pub(crate) fn write_header(stream: &mut TcpStream, fields: &[(&str, &str)]) -> io::Result<()> {
     stream.write_all(&encode_header(fields))
 }
 
 /// Ok byte, length, response or error text, in one write.
-pub(super) fn write_answer<R: RosMsg>(stream: &mut TcpStream, answer: Result<R, String>) -> io::Result<()> {
+pub(crate) fn write_answer<R: RosMsg>(stream: &mut TcpStream, answer: Result<R, String>) -> io::Result<()> {
     let mut buf = vec![0u8; 5];
     match answer {
         Ok(res) => {
