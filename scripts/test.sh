@@ -2,7 +2,8 @@
 # Sets everything up (Debian packages, release build) and runs every test:
 # the unit tests (cargo test, no ROS master needed), the rostest
 # integration tests (each starts and stops its own master), the Python
-# tests, the start-up test and the catkin workspace test.
+# tests, the start-up test, the supervisor test and the catkin workspace
+# test.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -59,6 +60,15 @@ else
   start_passed=0; start_failed=1
 fi
 
+# The supervisor test (tests/supervisor.sh: SIGTERM, SIGINT, SIGHUP and
+# SIGKILL to pd_sim_node --respawn-on-crash leave no simulator behind, and
+# a train.launch stopped with SIGINT leaves no process; about 25 s),
+# counted by its checks; no count is a failure.
+echo "== supervisor =="
+bash tests/supervisor.sh 2>&1 | tee "$logs/supervisor.log"
+counts "$logs/supervisor.log" supervisor "${PIPESTATUS[0]}"
+sup_passed=$passed; sup_failed=$failed
+
 # The catkin workspace test (tests/catkin_workspace.sh: catkin_make, install,
 # run_tests of three rostests, catkin build, catkin_lint; about 2 minutes
 # with target/ current), counted by its checks; no count is a failure.
@@ -67,8 +77,8 @@ bash tests/catkin_workspace.sh 2>&1 | tee "$logs/catkin_workspace.log"
 counts "$logs/catkin_workspace.log" catkin_workspace "${PIPESTATUS[0]}"
 catkin_passed=$passed; catkin_failed=$failed
 
-total_passed=$((cargo_passed + ros_passed + py_passed + start_passed + catkin_passed))
-total_failed=$((cargo_failed + ros_failed + py_failed + start_failed + catkin_failed))
-echo "cargo: ${cargo_passed} passed, ${cargo_failed} failed; rostest: ${ros_passed} passed, ${ros_failed} failed; python: ${py_passed} passed, ${py_failed} failed; start-up: ${start_passed} passed, ${start_failed} failed; catkin: ${catkin_passed} passed, ${catkin_failed} failed"
+total_passed=$((cargo_passed + ros_passed + py_passed + start_passed + sup_passed + catkin_passed))
+total_failed=$((cargo_failed + ros_failed + py_failed + start_failed + sup_failed + catkin_failed))
+echo "cargo: ${cargo_passed} passed, ${cargo_failed} failed; rostest: ${ros_passed} passed, ${ros_failed} failed; python: ${py_passed} passed, ${py_failed} failed; start-up: ${start_passed} passed, ${start_failed} failed; supervisor: ${sup_passed} passed, ${sup_failed} failed; catkin: ${catkin_passed} passed, ${catkin_failed} failed"
 echo "tests: ${total_passed} passed, ${total_failed} failed"
 [[ $total_failed -eq 0 && $total_passed -gt 0 ]]

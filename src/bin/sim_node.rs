@@ -12,9 +12,14 @@
 //! trainer's reconnection takes over from there: the episode the crash cut
 //! short is given up (`env/give_up_after_s`) and run again, so a crash costs
 //! one episode.
+//!
+//! The simulator does not outlive its supervisor: SIGINT, SIGTERM and SIGHUP
+//! are passed on, and if the supervisor is killed outright (SIGKILL, which
+//! cannot be passed on) the kernel sends the simulator SIGTERM
+//! (`PR_SET_PDEATHSIG`). `tests/supervisor.sh` checks both.
 
 use std::ffi::OsString;
-use std::os::unix::process::ExitStatusExt;
+use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::process::{Command, ExitStatus};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -65,9 +70,29 @@ fn supervise(args: Vec<OsString>) -> i32 {
             return 1;
         }
     }
+    let supervisor = std::process::id() as libc::pid_t;
     run_supervised(|| {
         let mut c = Command::new(&exe);
         c.args(&args).env(CHILD_ENV, "1");
+        // SAFETY: the closure runs in the forked child before exec and only
+        // makes async-signal-safe system calls (prctl, getppid).
+        unsafe {
+            c.pre_exec(move || {
+                // A SIGKILL to the supervisor (roslaunch's last resort when a
+                // node ignores SIGINT and SIGTERM) cannot be passed on: the
+                // kernel then sends the simulator SIGTERM instead, so it does
+                // not outlive its supervisor. Set by the spawning thread, the
+                // main thread, which lives as long as the supervisor.
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                // The supervisor died before prctl took effect.
+                if libc::getppid() != supervisor {
+                    return Err(std::io::Error::from_raw_os_error(libc::ESRCH));
+                }
+                Ok(())
+            });
+        }
         c
     }, &pending)
 }

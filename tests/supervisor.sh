@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# Supervisor test: `pd_sim_node --respawn-on-crash` (what train.launch
+# starts) passes SIGTERM, SIGINT and SIGHUP on to the simulator it runs,
+# and nothing of a stopped run is left behind:
+#
+#  1-3. the supervisor alone (the arguments sim.launch gives, on a private
+#       master): after SIGTERM, SIGINT or SIGHUP to the supervisor, the
+#       supervisor and its simulator are gone within 5 s;
+#  4.   SIGKILL to the supervisor (what roslaunch sends 17 s after a SIGINT
+#       that did not end a node) takes the simulator with it within 5 s;
+#  5.   `roslaunch pro_dueling train.launch` on a private master, stopped
+#       with SIGINT once the first episode is in episodes.csv: within 15 s
+#       no process of the run is left (no pd_sim_node, no pd_train_node, no
+#       roslaunch).
+#
+# Processes are told apart by ROS_HOME in /proc/PID/environ: this run's
+# own temporary folder, which every node of the run inherits.
+#
+#   bash tests/supervisor.sh
+#
+# Prints one line per check and ends with `supervisor: N passed, M failed`
+# (counting checks); exits non-zero if any failed. About 20-30 s.
+set -uo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+profile="${PRO_DUELING_PROFILE:-release}"
+sim="$here/target/$profile/pd_sim_node"
+if [[ ! -x "$sim" || ! -x "$here/target/$profile/pd_train_node" ]]; then
+  echo "supervisor: target/$profile/pd_sim_node or pd_train_node is missing: run scripts/setup.sh"
+  echo "supervisor: 0 passed, 1 failed"
+  exit 1
+fi
+# shellcheck source=../scripts/env.sh
+source "$here/scripts/env.sh"
+# shellcheck source=../scripts/lib.sh
+source "$here/scripts/lib.sh"
+work="$(mktemp -d /tmp/pro_dueling_supervisor.XXXXXX)"
+export ROS_HOME="$work/home" ROS_LOG_DIR="$work/log"
+mkdir -p "$ROS_HOME"
+
+passed=0; failed=0
+ok() { passed=$((passed + 1)); echo "supervisor: ok: $1"; }
+fail() { failed=$((failed + 1)); echo "supervisor: FAILED: $1"; }
+
+# Whether PID runs (a zombie does not: PID 1 may never reap it).
+alive() { [[ -r /proc/$1/stat ]] && [[ "$(sed 's/.*) //' "/proc/$1/stat" 2>/dev/null | cut -c1)" != Z ]]; }
+# The live processes of this run named NAME (by /proc/PID/comm).
+ours() {
+  local p comm
+  for p in /proc/[0-9]*; do
+    comm="$(cat "$p/comm" 2>/dev/null)" || continue
+    [[ "$comm" == "$1" ]] || continue
+    { tr '\0' '\n' < "$p/environ"; } 2>/dev/null | grep -qxF "ROS_HOME=$ROS_HOME" || continue
+    alive "${p#/proc/}" && echo "${p#/proc/}"
+  done
+}
+# Waits up to $1 s for `$2...` to succeed.
+wait_for() {
+  local deadline=$((SECONDS + $1)); shift
+  until "$@"; do ((SECONDS < deadline)) || return 1; sleep 0.1; done
+}
+# Whether the master at $ROS_MASTER_URI has the service $1.
+has_service() {
+  /usr/bin/python3 - "$1" <<'EOF' 2>/dev/null
+import os, sys, xmlrpc.client
+code, _, _ = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).lookupService("/supervisor_test", sys.argv[1])
+sys.exit(0 if code == 1 else 1)
+EOF
+}
+none_left() { [[ -z "$(ours "$1")" ]]; }
+
+# --- 1-4: the supervisor alone ----------------------------------------------
+port="$(pd_free_port)"
+export ROS_MASTER_URI="http://localhost:$port"
+roscore -p "$port" >"$work/roscore.log" 2>&1 &
+core=$!
+if ! wait_for 20 /usr/bin/python3 -c 'import os, xmlrpc.client; xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).getPid("/t")' 2>/dev/null; then
+  fail "no ROS master on port $port within 20 s (log $work/roscore.log)"
+fi
+for sig in TERM INT HUP KILL; do
+  log="$work/sim_$sig.log"
+  # As sim.launch starts it (respawn_on_crash:=true), parameters as
+  # arguments; a namespace per signal, so that a registration left by the
+  # one before cannot pass for this one's.
+  "$sim" --respawn-on-crash __name:=sim_node __ns:="/sig_$sig" _mode:=lockstep _world:=empty \
+    _robot:="$here/urdf/pro_dueling_burger.urdf" _package_root:="$here" >"$log" 2>&1 &
+  sup=$!
+  child=""
+  if wait_for 20 has_service "/sig_$sig/gazebo/set_model_state"; then
+    child="$(pgrep -P "$sup" | head -1)"
+  fi
+  if [[ -z "$child" ]]; then
+    fail "SIG$sig: the supervised simulator did not come up within 20 s (log $log)"
+    kill -KILL "$sup" 2>/dev/null; wait "$sup" 2>/dev/null
+    continue
+  fi
+  kill -"$sig" "$sup"
+  if [[ $sig == KILL ]]; then
+    # Nothing can be forwarded: the simulator must notice by itself.
+    wait "$sup" 2>/dev/null
+    if wait_for 5 none_left pd_sim_node; then
+      ok "SIGKILL to the supervisor: the simulator (pid $child) went with it"
+    else
+      fail "SIGKILL to the supervisor: the simulator (pid $child) is still running 5 s later"
+      kill -KILL "$child" 2>/dev/null
+    fi
+    continue
+  fi
+  if wait_for 5 eval '! alive '"$sup"; then
+    wait "$sup"; rc=$?
+    if wait_for 2 none_left pd_sim_node; then
+      ok "SIG$sig to the supervisor: it exited (status $rc) and its simulator (pid $child) is gone"
+    else
+      fail "SIG$sig to the supervisor: it exited (status $rc) but the simulator (pid $child) still runs"
+      kill -KILL "$child" 2>/dev/null
+    fi
+  else
+    fail "SIG$sig to the supervisor: still running 5 s later (simulator pid $child alive: $(alive "$child" && echo yes || echo no))"
+    kill -KILL "$sup" "$child" 2>/dev/null; wait "$sup" 2>/dev/null
+  fi
+done
+kill -INT "$core" 2>/dev/null; wait "$core" 2>/dev/null
+
+# --- 5: a training launch stopped with SIGINT --------------------------------
+port="$(pd_free_port)"
+export ROS_MASTER_URI="http://localhost:$port"
+run="$work/run"
+log="$work/train.log"
+roslaunch -p "$port" pro_dueling train.launch task:=discrete episodes:=50 seed:=1 run_dir:="$run" >"$log" 2>&1 &
+launch=$!
+first_row() { [[ -f "$run/episodes.csv" ]] && (($(wc -l < "$run/episodes.csv") >= 2)); }
+if wait_for 40 first_row; then
+  kill -INT "$launch"
+  t0=$SECONDS
+  if wait_for 15 eval 'none_left pd_sim_node && none_left pd_train_node && ! alive '"$launch"; then
+    ok "train.launch stopped with SIGINT after its first episode: no process of the run left after $((SECONDS - t0)) s"
+  else
+    fail "train.launch stopped with SIGINT: 15 s later still running: sim_node [$(ours pd_sim_node | tr '\n' ' ')] train_node [$(ours pd_train_node | tr '\n' ' ')] roslaunch [$(alive "$launch" && echo "$launch")] (log $log)"
+  fi
+else
+  fail "train.launch: no first episode within 40 s (log $log)"
+fi
+# Leave nothing behind, whatever happened.
+for p in $(ours pd_sim_node) $(ours pd_train_node); do kill -KILL "$p" 2>/dev/null; done
+kill -KILL "$launch" 2>/dev/null; wait "$launch" 2>/dev/null
+
+echo "supervisor: logs in $work"
+echo "supervisor: $passed passed, $failed failed"
+((failed == 0))
