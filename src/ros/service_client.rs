@@ -218,7 +218,9 @@ impl ServiceTarget {
                 }
             }
             std::thread::sleep(pause);
-            pause = (pause * 2).min(Duration::from_millis(500));
+            // Soon after a refusal (a server that is starting), then every
+            // 100 ms, as rosrust's wait_for_service polls.
+            pause = (pause * 2).min(Duration::from_millis(100));
         }
     }
 
