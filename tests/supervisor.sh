@@ -142,6 +142,8 @@ fi
 # Leave nothing behind, whatever happened.
 for p in $(ours pd_sim_node) $(ours pd_train_node); do kill -KILL "$p" 2>/dev/null; done
 kill -KILL "$launch" 2>/dev/null; wait "$launch" 2>/dev/null
+# A roslaunch killed outright leaves its master and rosout running.
+for p in $(ours rosmaster) $(ours rosout); do kill -TERM "$p" 2>/dev/null; done
 
 echo "supervisor: logs in $work"
 echo "supervisor: $passed passed, $failed failed"
