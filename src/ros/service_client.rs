@@ -155,7 +155,8 @@ impl ServiceTarget {
         if head[0] == 0 {
             return Err(CallError::Refused {
                 service: self.service.clone(),
-                message: String::from_utf8_lossy(&data).into_owned(),
+                // One bounded line, whatever the server sent.
+                message: crate::input_file::clip(&String::from_utf8_lossy(&data).replace(['\n', '\r'], " "), 300),
             });
         }
         T::Response::decode(&mut io::Cursor::new(data))
@@ -390,6 +391,7 @@ mod tests {
     fn handler(req: GetModelStateReq) -> Result<GetModelStateRes, String> {
         match req.model_name.as_str() {
             "fail" => Err("no such model".into()),
+            "long" => Err("line\n".repeat(10_000)),
             m => Ok(GetModelStateRes { status_message: format!("state of {m}"), success: true, ..Default::default() }),
         }
     }
@@ -459,6 +461,9 @@ mod tests {
         let e = t.call::<GetModelState>(&req("fail"), &opts(1.0, 5.0), &|| true).unwrap_err();
         assert!(matches!(&e, CallError::Refused { message, .. } if message == "no such model"), "{e}");
         assert!(e.to_string().contains(NAME), "{e}");
+        // A server's error text is logged as one bounded line.
+        let e = t.call::<GetModelState>(&req("long"), &opts(1.0, 5.0), &|| true).unwrap_err().to_string();
+        assert!(!e.contains('\n') && e.len() < 450 && e.contains("(50000 characters)"), "{} bytes: {e:.80}", e.len());
     }
 
     /// rosrust's client would retry this for 32.8 s; ours gives up when told.
