@@ -14,19 +14,9 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 starts="${1:-20}"
 limit="${2:-15}"
-profile="${PRO_DUELING_PROFILE:-release}"
-if [[ ! -x "$here/target/$profile/pd_sim_node" || ! -x "$here/target/$profile/pd_train_node" ]]; then
-  echo "startup: target/$profile/pd_sim_node or pd_train_node is missing: run scripts/setup.sh"
-  echo "startup: 0 passed, 1 failed"
-  exit 1
-fi
-# shellcheck source=../scripts/env.sh
-source "$here/scripts/env.sh"
 # shellcheck source=../scripts/lib.sh
 source "$here/scripts/lib.sh"
-work="$(mktemp -d /tmp/pro_dueling_startup.XXXXXX)"
-export ROS_HOME="$work/home" ROS_LOG_DIR="$work/log"
-mkdir -p "$ROS_HOME"
+pd_ros_test_setup startup
 
 rows() { [[ -f "$1" ]] && echo $(($(wc -l < "$1") - 1)) || echo 0; }
 # A failed start: count it and show its warnings.

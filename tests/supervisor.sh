@@ -22,20 +22,10 @@
 # (counting checks); exits non-zero if any failed. About 20-30 s.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-profile="${PRO_DUELING_PROFILE:-release}"
-sim="$here/target/$profile/pd_sim_node"
-if [[ ! -x "$sim" || ! -x "$here/target/$profile/pd_train_node" ]]; then
-  echo "supervisor: target/$profile/pd_sim_node or pd_train_node is missing: run scripts/setup.sh"
-  echo "supervisor: 0 passed, 1 failed"
-  exit 1
-fi
-# shellcheck source=../scripts/env.sh
-source "$here/scripts/env.sh"
 # shellcheck source=../scripts/lib.sh
 source "$here/scripts/lib.sh"
-work="$(mktemp -d /tmp/pro_dueling_supervisor.XXXXXX)"
-export ROS_HOME="$work/home" ROS_LOG_DIR="$work/log"
-mkdir -p "$ROS_HOME"
+pd_ros_test_setup supervisor
+sim="$here/target/$profile/pd_sim_node"
 
 passed=0; failed=0
 ok() { passed=$((passed + 1)); echo "supervisor: ok: $1"; }

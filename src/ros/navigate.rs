@@ -38,6 +38,7 @@ use super::convert::{isometry_from_pose, pose_from_pose2, time_from_secs};
 use super::error::RosError;
 use super::gazebo_msgs::{SpawnModel, SpawnModelReq};
 use super::publish::Outlet;
+use super::service_client::{CallOptions, ServiceTarget};
 use super::throttle::Throttle;
 use crate::model::{self, AlgorithmPair, ObstacleSpec, Pose2, TaskSpec};
 use crate::nav::{
@@ -612,13 +613,13 @@ fn write_result(file: &Path, json: &str, report: &NavReport, path: &[(Pose2, f64
 }
 
 fn spawn(o: &ObstacleSpec) -> (bool, String) {
+    // Our bounded client (service_client): rosrust's `wait_for_service` and
+    // `Client::req` have no deadline on the master lookup, name resolution
+    // or the answer, and retry a refused connect for 33 s.
     let name = "gazebo/spawn_sdf_model";
-    if let Err(e) = rosrust::wait_for_service(name, Some(SERVICE_WAIT)) {
-        return (false, format!("{name} not available after {SERVICE_WAIT:?}: {e}"));
-    }
-    let client = match rosrust::client::<SpawnModel>(name) {
-        Ok(c) => c,
-        Err(e) => return (false, format!("cannot connect to {name}: {e}")),
+    let target = match ServiceTarget::new(name) {
+        Ok(t) => t,
+        Err(e) => return (false, e.to_string()),
     };
     let mut req = SpawnModelReq {
         model_name: o.name.clone(),
@@ -628,10 +629,10 @@ fn spawn(o: &ObstacleSpec) -> (bool, String) {
     };
     // The obstacle's pose is in its SDF; the initial pose goes on top of it.
     req.initial_pose.orientation.w = 1.0;
-    match client.req(&req) {
-        Ok(Ok(res)) => (res.success, res.status_message),
-        Ok(Err(e)) => (false, format!("{name} failed: {e}")),
-        Err(e) => (false, format!("{name} call failed: {e}")),
+    let opts = CallOptions { give_up_after: SERVICE_WAIT, ..CallOptions::default() };
+    match target.call::<SpawnModel>(&req, &opts, &rosrust::is_ok) {
+        Ok(res) => (res.success, res.status_message),
+        Err(e) => (false, e.to_string()),
     }
 }
 

@@ -15,6 +15,7 @@
 //! the ratio is the share of the transport's speed that the simulator keeps.
 
 use pro_dueling::ros::publish::Outlet;
+use pro_dueling::ros::service_client::{CallOptions, ServiceTarget};
 use pro_dueling::ros::RosError;
 use rosrust_msg::geometry_msgs::Twist;
 use rosrust_msg::sensor_msgs::LaserScan;
@@ -497,7 +498,9 @@ struct LockstepClient {
     period: Option<f64>,
     stamp_errors: usize,
     last_xy: [f64; 2],
-    reset: rosrust::Client<rosrust_msg::std_srvs::Empty>,
+    /// Called through our bounded client (a dead sim is an error within
+    /// `CallOptions::give_up_after`, not rosrust's 33 s of retries).
+    reset: ServiceTarget,
 }
 
 impl LockstepClient {
@@ -521,7 +524,7 @@ impl LockstepClient {
             let _ = sim.check_alive();
             publisher.subscriber_count() > 0 && subscribers[0].publisher_count() > 0
         })?;
-        let reset = rosrust::client::<rosrust_msg::std_srvs::Empty>("gazebo/reset_simulation")
+        let reset = ServiceTarget::new("gazebo/reset_simulation")
             .map_err(|e| RosError::ros("connect to", "gazebo/reset_simulation", e))?;
         let mut client = Self {
             reset,
@@ -577,8 +580,11 @@ impl LockstepClient {
     /// `reset_simulation`; the sim answers with a scan stamped 0.
     fn reset(&mut self) -> Result<(), RosError> {
         self.reset
-            .req(&rosrust_msg::std_srvs::EmptyReq {})
-            .map_err(|e| RosError::ros("call", "gazebo/reset_simulation", e))?
+            .call::<rosrust_msg::std_srvs::Empty>(
+                &rosrust_msg::std_srvs::EmptyReq {},
+                &CallOptions::default(),
+                &rosrust::is_ok,
+            )
             .map_err(|e| RosError::ros("call", "gazebo/reset_simulation", e))?;
         self.last_stamp_ns = -1;
         let (stamp, _) = self.next_scan()?;
