@@ -11,7 +11,12 @@
 #  5.   `roslaunch pro_dueling train.launch` on a private master, stopped
 #       with SIGINT once the first episode is in episodes.csv: within 15 s
 #       no process of the run is left (no pd_sim_node, no pd_train_node, no
-#       roslaunch).
+#       roslaunch);
+#  6.   a 6-episode `train.launch` whose simulator is frozen (SIGSTOP) for
+#       5 s after the second episode and then let go (SIGCONT): the trainer
+#       warns, subscribes to scan and odom again (or retries its service
+#       call), the run finishes by itself within 60 s, and episodes.csv
+#       holds episodes 0-5, each once.
 #
 # Processes are told apart by ROS_HOME in /proc/PID/environ: this run's
 # own temporary folder, which every node of the run inherits.
@@ -19,7 +24,7 @@
 #   bash tests/supervisor.sh
 #
 # Prints one line per check and ends with `supervisor: N passed, M failed`
-# (counting checks); exits non-zero if any failed. About 20-30 s.
+# (counting checks); exits non-zero if any failed. About 30-45 s.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck source=../scripts/lib.sh
@@ -133,6 +138,38 @@ fi
 for p in $(ours pd_sim_node) $(ours pd_train_node); do kill -KILL "$p" 2>/dev/null; done
 kill -KILL "$launch" 2>/dev/null; wait "$launch" 2>/dev/null
 # A roslaunch killed outright leaves its master and rosout running.
+for p in $(ours rosmaster) $(ours rosout); do kill -TERM "$p" 2>/dev/null; done
+
+# --- 6: a frozen simulator ---------------------------------------------------
+port="$(pd_free_port)"
+export ROS_MASTER_URI="http://localhost:$port"
+run="$work/run_frozen"
+log="$work/train_frozen.log"
+roslaunch -p "$port" pro_dueling train.launch task:=discrete episodes:=6 seed:=1 run_dir:="$run" >"$log" 2>&1 &
+launch=$!
+two_rows() { [[ -f "$run/episodes.csv" ]] && (($(wc -l < "$run/episodes.csv") >= 3)); }
+if wait_for 40 two_rows; then
+  # The simulator itself, not its supervisor (which would only forward it).
+  frozen=""
+  for p in $(ours pd_sim_node); do pgrep -P "$p" >/dev/null || frozen="$p"; done
+  kill -STOP $frozen
+  sleep 5
+  kill -CONT $frozen
+  if wait_for 60 eval '! alive '"$launch"; then
+    got="$(tail -n +2 "$run/episodes.csv" | cut -d, -f1 | tr '\n' ' ')"
+    if [[ "$got" == "0 1 2 3 4 5 " ]]; then
+      ok "simulator frozen for 5 s (pid $frozen): the run finished with episodes 0-5 once each ($(grep -c 'subscribing to them again' "$log") re-subscriptions, $(grep -c 'has not answered\|no answer' "$log") service warnings)"
+    else
+      fail "simulator frozen for 5 s: episodes.csv holds episodes [$got], not 0-5 once each (log $log)"
+    fi
+  else
+    fail "simulator frozen for 5 s: the run had not finished 60 s after SIGCONT (log $log)"
+  fi
+else
+  fail "train.launch (frozen simulator): no second episode within 40 s (log $log)"
+fi
+for p in $(ours pd_sim_node) $(ours pd_train_node); do kill -CONT "$p" 2>/dev/null; kill -KILL "$p" 2>/dev/null; done
+kill -KILL "$launch" 2>/dev/null; wait "$launch" 2>/dev/null
 for p in $(ours rosmaster) $(ours rosout); do kill -TERM "$p" 2>/dev/null; done
 
 echo "supervisor: logs in $work"

@@ -19,7 +19,9 @@
 //! A simulator that stops answering is reported (a warning naming the topic
 //! every `warn_after_s`); the step fails with [`EnvError::Timeout`] after
 //! `give_up_after_s`, and the train node waits for the simulator to come back
-//! and runs the episode again.
+//! and runs the episode again. While the topics are silent the client
+//! subscribes to them again at each warning, since rosrust never retries a
+//! publisher connection that failed ([`RosEnv::resubscribe`]).
 
 use super::convert::{pose_from_pose2, isometry_from_pose, secs_from_time};
 use super::gazebo_msgs::{ModelState, SetModelState, SetModelStateReq, SpawnModel, SpawnModelReq};
@@ -134,6 +136,11 @@ struct Inbox {
 
 impl Inbox {
     fn record_scan(&mut self, scan: LaserScan) {
+        if self.scan.as_ref().is_some_and(|s| s.header.seq == scan.header.seq && s.header.stamp == scan.header.stamp) {
+            // The same message again: a latched scan re-delivered to a new
+            // subscription (RosEnv::resubscribe) is not a new observation.
+            return;
+        }
         let before = self.scan.as_ref().map(|s| secs_from_time(s.header.stamp));
         if before.is_some_and(|b| clock_went_back(b, secs_from_time(scan.header.stamp)).is_some()) {
             self.clock_went_back = true;
@@ -161,8 +168,11 @@ pub struct RosEnv {
     cfg: RosEnvConfig,
     shared: Arc<Shared>,
     cmd: rosrust::Publisher<Twist>,
-    _scan_sub: rosrust::Subscriber,
-    _odom_sub: rosrust::Subscriber,
+    /// The scan and odometry subscriptions (dropped and made again by
+    /// [`RosEnv::resubscribe`]).
+    subs: Option<(rosrust::Subscriber, rosrust::Subscriber)>,
+    /// Times the topics were subscribed again after a silence.
+    resubscriptions: u64,
     /// Scans counted, and the newest scan's stamp (s), when the current step
     /// was sent.
     sent_at_scan: Option<(u64, f64)>,
@@ -182,6 +192,32 @@ fn clock_went_back(before: f64, now: f64) -> Option<String> {
 
 fn backend(message: String) -> EnvError {
     EnvError::Backend { backend: "ros".into(), message }
+}
+
+/// Subscribes to the scan and odometry topics, feeding `shared`'s inbox.
+fn subscribe_observations(
+    cfg: &RosEnvConfig,
+    shared: &Arc<Shared>,
+) -> Result<(rosrust::Subscriber, rosrust::Subscriber), EnvError> {
+    let s = Arc::clone(shared);
+    let scan_sub = rosrust::subscribe(&cfg.scan_topic, 10, move |m: LaserScan| {
+        s.lock().record_scan(m);
+        s.arrived.notify_all();
+    })
+    .map_err(|e| backend(format!("cannot subscribe to {}: {e}", cfg.scan_topic)))?;
+    let s = Arc::clone(shared);
+    let odom_sub = rosrust::subscribe(&cfg.odom_topic, 10, move |m: Odometry| {
+        let Ok(iso) = isometry_from_pose(&m.pose.pose, "odom.pose.pose") else {
+            return; // a non-finite pose is not an observation; the step waits on
+        };
+        let mut inbox = s.lock();
+        inbox.odom = Some((secs_from_time(m.header.stamp), Pose2::from_isometry(&iso)));
+        inbox.odoms += 1;
+        drop(inbox);
+        s.arrived.notify_all();
+    })
+    .map_err(|e| backend(format!("cannot subscribe to {}: {e}", cfg.odom_topic)))?;
+    Ok((scan_sub, odom_sub))
 }
 
 /// A failed service call as the learner sees it: a timeout stays one (the
@@ -206,35 +242,37 @@ impl RosEnv {
     /// reset does, with warnings.
     pub fn new(cfg: RosEnvConfig) -> Result<Self, EnvError> {
         let shared = Arc::new(Shared { inbox: Mutex::new(Inbox::default()), arrived: Condvar::new() });
-        let s = Arc::clone(&shared);
-        let scan_sub = rosrust::subscribe(&cfg.scan_topic, 10, move |m: LaserScan| {
-            s.lock().record_scan(m);
-            s.arrived.notify_all();
-        })
-        .map_err(|e| backend(format!("cannot subscribe to {}: {e}", cfg.scan_topic)))?;
-        let s = Arc::clone(&shared);
-        let odom_sub = rosrust::subscribe(&cfg.odom_topic, 10, move |m: Odometry| {
-            let Ok(iso) = isometry_from_pose(&m.pose.pose, "odom.pose.pose") else {
-                return; // a non-finite pose is not an observation; the step waits on
-            };
-            let mut inbox = s.lock();
-            inbox.odom = Some((secs_from_time(m.header.stamp), Pose2::from_isometry(&iso)));
-            inbox.odoms += 1;
-            drop(inbox);
-            s.arrived.notify_all();
-        })
-        .map_err(|e| backend(format!("cannot subscribe to {}: {e}", cfg.odom_topic)))?;
+        let subs = Some(subscribe_observations(&cfg, &shared)?);
         let cmd = rosrust::publish(&cfg.cmd_vel_topic, 10)
             .map_err(|e| backend(format!("cannot advertise {}: {e}", cfg.cmd_vel_topic)))?;
         Ok(Self {
             cfg,
             shared,
             cmd,
-            _scan_sub: scan_sub,
-            _odom_sub: odom_sub,
+            subs,
+            resubscriptions: 0,
             sent_at_scan: None,
             goal_placed: None,
         })
+    }
+
+    /// Drops the scan and odometry subscriptions and makes them again.
+    ///
+    /// rosrust 0.9.12 counts a publisher as connected as soon as it has
+    /// asked for the TCP connection: if that connection then fails (the
+    /// publisher was not listening yet, or went away), the subscription
+    /// stays silent for good and rosrust never tries again; a publisher
+    /// update from the master for the same URI is skipped as already
+    /// connected. Only a new subscription, made after the last handle to
+    /// the topic is gone, connects anew. The sim's `scan` and `odom` are
+    /// latched in lockstep, so the new subscription gets the current
+    /// observation; a re-delivered scan is not counted twice
+    /// (`Inbox::record_scan`).
+    fn resubscribe(&mut self) -> Result<(), EnvError> {
+        self.subs = None; // the old handles first, or rosrust keeps the old connection
+        self.subs = Some(subscribe_observations(&self.cfg, &self.shared)?);
+        self.resubscriptions += 1;
+        Ok(())
     }
 
     fn service(&self, name: &str) -> String {
@@ -341,7 +379,7 @@ impl RosEnv {
 
     /// Waits until `done` accepts the inbox, warning while the topics are
     /// silent and failing after `give_up_after_s`.
-    fn wait_until(&self, what: &str, mut done: impl FnMut(&Inbox) -> bool) -> Result<Observation, EnvError> {
+    fn wait_until(&mut self, what: &str, mut done: impl FnMut(&Inbox) -> bool) -> Result<Observation, EnvError> {
         let t0 = Instant::now();
         let mut next_warning = self.cfg.warn_after_s;
         let mut inbox = self.shared.lock();
@@ -365,13 +403,20 @@ impl RosEnv {
             }
             if waited >= next_warning {
                 rosrust::ros_warn!(
-                    "train_node: waited {:.0} s for {} (topics {} and {}; is the simulator running or paused?)",
+                    "train_node: waited {:.0} s for {} (topics {} and {}; is the simulator running or paused?); subscribing to them again",
                     waited,
                     what,
                     self.cfg.scan_topic,
                     self.cfg.odom_topic
                 );
                 next_warning += self.cfg.warn_after_s;
+                // A silent subscription may be one whose connection failed
+                // (see `resubscribe`): the inbox is unlocked meanwhile, since
+                // rosrust's callbacks take it.
+                drop(inbox);
+                self.resubscribe()?;
+                inbox = self.shared.lock();
+                continue;
             }
             if !rosrust::is_ok() {
                 return Err(backend("ROS is shutting down".into()));
@@ -521,6 +566,25 @@ mod tests {
         inbox.record_scan(scan(0));
         assert!(inbox.clock_went_back);
         assert_eq!(inbox.scans, 3);
+    }
+
+    #[test]
+    fn a_scan_delivered_again_is_not_a_new_observation() {
+        let scan = |seq: u32, secs: u32| {
+            let mut m = LaserScan::default();
+            m.header.seq = seq;
+            m.header.stamp.sec = secs;
+            m
+        };
+        let mut inbox = Inbox::default();
+        inbox.record_scan(scan(7, 3));
+        // A new subscription to a latched topic gets the last scan again.
+        inbox.record_scan(scan(7, 3));
+        assert_eq!(inbox.scans, 1);
+        inbox.record_scan(scan(8, 3));
+        inbox.record_scan(scan(9, 4));
+        assert_eq!(inbox.scans, 3);
+        assert!(!inbox.clock_went_back);
     }
 
     #[test]
