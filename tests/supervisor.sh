@@ -12,11 +12,11 @@
 #       with SIGINT once the first episode is in episodes.csv: within 15 s
 #       no process of the run is left (no pd_sim_node, no pd_train_node, no
 #       roslaunch);
-#  6.   a 6-episode `train.launch` whose simulator is frozen (SIGSTOP) for
-#       5 s after the second episode and then let go (SIGCONT): the trainer
-#       warns, subscribes to scan and odom again (or retries its service
-#       call), the run finishes by itself within 60 s, and episodes.csv
-#       holds episodes 0-5, each once.
+#  6.   a 40-episode `train.launch` whose simulator is frozen (SIGSTOP)
+#       for 5 s after the second episode and then let go (SIGCONT): the
+#       trainer warns, subscribes to scan and odom again (or retries its
+#       service call), the run finishes by itself within 60 s, and
+#       episodes.csv holds episodes 0-39, each once.
 #
 # Processes are told apart by ROS_HOME in /proc/PID/environ: this run's
 # own temporary folder, which every node of the run inherits.
@@ -62,6 +62,25 @@ sys.exit(0 if code == 1 else 1)
 EOF
 }
 none_left() { [[ -z "$(ours "$1")" ]]; }
+# Starts `train.launch` in the discrete world for $2 episodes on a private
+# master, run folder $work/$1, output in $work/$1.log; sets run, log, launch.
+start_training() {
+  port="$(pd_free_port)"
+  export ROS_MASTER_URI="http://localhost:$port"
+  run="$work/$1"
+  log="$work/$1.log"
+  roslaunch -p "$port" pro_dueling train.launch task:=discrete episodes:="$2" seed:=1 run_dir:="$run" >"$log" 2>&1 &
+  launch=$!
+}
+# Whether the run's episodes.csv has at least $1 episodes.
+episodes_at_least() { [[ -f "$run/episodes.csv" ]] && (($(wc -l < "$run/episodes.csv") > $1)); }
+# Leaves nothing of the run behind, whatever happened. A roslaunch killed
+# outright leaves its master and rosout running.
+clean_up_training() {
+  for p in $(ours pd_sim_node) $(ours pd_train_node); do kill -CONT "$p" 2>/dev/null; kill -KILL "$p" 2>/dev/null; done
+  kill -KILL "$launch" 2>/dev/null; wait "$launch" 2>/dev/null
+  for p in $(ours rosmaster) $(ours rosout); do kill -TERM "$p" 2>/dev/null; done
+}
 
 # --- 1-4: the supervisor alone ----------------------------------------------
 port="$(pd_free_port)"
@@ -116,14 +135,8 @@ done
 kill -INT "$core" 2>/dev/null; wait "$core" 2>/dev/null
 
 # --- 5: a training launch stopped with SIGINT --------------------------------
-port="$(pd_free_port)"
-export ROS_MASTER_URI="http://localhost:$port"
-run="$work/run"
-log="$work/train.log"
-roslaunch -p "$port" pro_dueling train.launch task:=discrete episodes:=50 seed:=1 run_dir:="$run" >"$log" 2>&1 &
-launch=$!
-first_row() { [[ -f "$run/episodes.csv" ]] && (($(wc -l < "$run/episodes.csv") >= 2)); }
-if wait_for 40 first_row; then
+start_training run 50
+if wait_for 40 episodes_at_least 1; then
   kill -INT "$launch"
   t0=$SECONDS
   if wait_for 15 eval 'none_left pd_sim_node && none_left pd_train_node && ! alive '"$launch"; then
@@ -134,43 +147,34 @@ if wait_for 40 first_row; then
 else
   fail "train.launch: no first episode within 40 s (log $log)"
 fi
-# Leave nothing behind, whatever happened.
-for p in $(ours pd_sim_node) $(ours pd_train_node); do kill -KILL "$p" 2>/dev/null; done
-kill -KILL "$launch" 2>/dev/null; wait "$launch" 2>/dev/null
-# A roslaunch killed outright leaves its master and rosout running.
-for p in $(ours rosmaster) $(ours rosout); do kill -TERM "$p" 2>/dev/null; done
+clean_up_training
 
 # --- 6: a frozen simulator ---------------------------------------------------
-port="$(pd_free_port)"
-export ROS_MASTER_URI="http://localhost:$port"
-run="$work/run_frozen"
-log="$work/train_frozen.log"
-roslaunch -p "$port" pro_dueling train.launch task:=discrete episodes:=6 seed:=1 run_dir:="$run" >"$log" 2>&1 &
-launch=$!
-two_rows() { [[ -f "$run/episodes.csv" ]] && (($(wc -l < "$run/episodes.csv") >= 3)); }
-if wait_for 40 two_rows; then
+start_training run_frozen 40
+if wait_for 40 episodes_at_least 2; then
   # The simulator itself, not its supervisor (which would only forward it).
   frozen=""
   for p in $(ours pd_sim_node); do pgrep -P "$p" >/dev/null || frozen="$p"; done
-  kill -STOP $frozen
+  if [[ -z "$frozen" ]] || ! kill -STOP "$frozen"; then
+    fail "train.launch (frozen simulator): no simulator process to freeze (finished already? $(episodes_at_least 39 && echo "all 40 episodes are in") log $log)"
+  else
   sleep 5
-  kill -CONT $frozen
+  kill -CONT "$frozen"
   if wait_for 60 eval '! alive '"$launch"; then
     got="$(tail -n +2 "$run/episodes.csv" | cut -d, -f1 | tr '\n' ' ')"
-    if [[ "$got" == "0 1 2 3 4 5 " ]]; then
-      ok "simulator frozen for 5 s (pid $frozen): the run finished with episodes 0-5 once each ($(grep -c 'subscribing to them again' "$log") re-subscriptions, $(grep -c 'has not answered\|no answer' "$log") service warnings)"
+    if [[ "$got" == "$(seq -s ' ' 0 39) " ]]; then
+      ok "simulator frozen for 5 s (pid $frozen): the run finished with episodes 0-39 once each ($(grep -c 'subscribing to them again' "$log") re-subscriptions, $(grep -c 'WARN.*service ' "$log") service warnings)"
     else
-      fail "simulator frozen for 5 s: episodes.csv holds episodes [$got], not 0-5 once each (log $log)"
+      fail "simulator frozen for 5 s: episodes.csv holds episodes [$got], not 0-39 once each (log $log)"
     fi
   else
     fail "simulator frozen for 5 s: the run had not finished 60 s after SIGCONT (log $log)"
   fi
+  fi
 else
   fail "train.launch (frozen simulator): no second episode within 40 s (log $log)"
 fi
-for p in $(ours pd_sim_node) $(ours pd_train_node); do kill -CONT "$p" 2>/dev/null; kill -KILL "$p" 2>/dev/null; done
-kill -KILL "$launch" 2>/dev/null; wait "$launch" 2>/dev/null
-for p in $(ours rosmaster) $(ours rosout); do kill -TERM "$p" 2>/dev/null; done
+clean_up_training
 
 echo "supervisor: logs in $work"
 echo "supervisor: $passed passed, $failed failed"
