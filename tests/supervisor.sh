@@ -16,7 +16,12 @@
 #       for 5 s after the second episode and then let go (SIGCONT): the
 #       trainer warns, subscribes to scan and odom again (or retries its
 #       service call), the run finishes by itself within 60 s, and
-#       episodes.csv holds episodes 0-39, each once.
+#       episodes.csv holds episodes 0-39, each once;
+#  7.   `train.launch sim:=false` against a simulator that serves the
+#       services but does not subscribe to cmd_vel (remapped away) for 8 s,
+#       then a normal one in its place: the trainer warns and advertises
+#       cmd_vel again while nobody subscribes, and the 5-episode run then
+#       finishes with episodes 0-4 once each.
 #
 # Processes are told apart by ROS_HOME in /proc/PID/environ: this run's
 # own temporary folder, which every node of the run inherits.
@@ -24,7 +29,7 @@
 #   bash tests/supervisor.sh
 #
 # Prints one line per check and ends with `supervisor: N passed, M failed`
-# (counting checks); exits non-zero if any failed. About 30-45 s.
+# (counting checks); exits non-zero if any failed. About 60 s.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck source=../scripts/lib.sh
@@ -175,6 +180,40 @@ else
   fail "train.launch (frozen simulator): no second episode within 40 s (log $log)"
 fi
 clean_up_training
+
+# --- 7: a simulator that does not subscribe to cmd_vel -------------------------
+port="$(pd_free_port)"
+export ROS_MASTER_URI="http://localhost:$port"
+roscore -p "$port" >"$work/roscore7.log" 2>&1 &
+core=$!
+sim_args=(__name:=sim_node _mode:=lockstep _world:=discrete _robot:="$here/urdf/pro_dueling_burger.urdf" _package_root:="$here")
+if wait_for 20 /usr/bin/python3 -c 'import os, xmlrpc.client; xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).getPid("/t")' 2>/dev/null; then
+  "$sim" "${sim_args[@]}" cmd_vel:=nowhere >"$work/sim_deaf.log" 2>&1 &
+  deaf=$!
+  run="$work/run_deaf"
+  log="$work/run_deaf.log"
+  wait_for 20 has_service /gazebo/set_model_state
+  roslaunch -p "$port" pro_dueling train.launch sim:=false task:=discrete episodes:=5 seed:=1 run_dir:="$run" >"$log" 2>&1 &
+  launch=$!
+  sleep 8
+  kill -INT "$deaf"; wait "$deaf" 2>/dev/null
+  "$sim" "${sim_args[@]}" >"$work/sim_hearing.log" 2>&1 &
+  if wait_for 60 eval '! alive '"$launch"; then
+    got="$(tail -n +2 "$run/episodes.csv" 2>/dev/null | cut -d, -f1 | tr '\n' ' ')"
+    again="$(grep -c 'advertising it again' "$log")"
+    if [[ "$got" == "0 1 2 3 4 " && $again -ge 1 ]]; then
+      ok "a simulator deaf to cmd_vel for 8 s, then a normal one: $again warnings with cmd_vel advertised again, then episodes 0-4 once each"
+    else
+      fail "a simulator deaf to cmd_vel: episodes [$got] (want 0-4), $again warnings advertising cmd_vel again (want >= 1) (log $log)"
+    fi
+  else
+    fail "a simulator deaf to cmd_vel, then a normal one: the run had not finished 60 s later (log $log)"
+  fi
+else
+  fail "no ROS master on port $port within 20 s (log $work/roscore7.log)"
+fi
+clean_up_training
+kill -INT "$core" 2>/dev/null; wait "$core" 2>/dev/null
 
 echo "supervisor: logs in $work"
 echo "supervisor: $passed passed, $failed failed"

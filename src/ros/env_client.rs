@@ -167,12 +167,11 @@ impl Shared {
 pub struct RosEnv {
     cfg: RosEnvConfig,
     shared: Arc<Shared>,
-    cmd: rosrust::Publisher<Twist>,
+    /// The command publisher (`None` only inside [`RosEnv::readvertise`]).
+    cmd: Option<rosrust::Publisher<Twist>>,
     /// The scan and odometry subscriptions (dropped and made again by
     /// [`RosEnv::resubscribe`]).
     subs: Option<(rosrust::Subscriber, rosrust::Subscriber)>,
-    /// Times the topics were subscribed again after a silence.
-    resubscriptions: u64,
     /// Scans counted, and the newest scan's stamp (s), when the current step
     /// was sent.
     sent_at_scan: Option<(u64, f64)>,
@@ -192,6 +191,11 @@ fn clock_went_back(before: f64, now: f64) -> Option<String> {
 
 fn backend(message: String) -> EnvError {
     EnvError::Backend { backend: "ros".into(), message }
+}
+
+/// Advertises the command topic.
+fn advertise_command(cfg: &RosEnvConfig) -> Result<rosrust::Publisher<Twist>, EnvError> {
+    rosrust::publish(&cfg.cmd_vel_topic, 10).map_err(|e| backend(format!("cannot advertise {}: {e}", cfg.cmd_vel_topic)))
 }
 
 /// Subscribes to the scan and odometry topics, feeding `shared`'s inbox.
@@ -243,14 +247,12 @@ impl RosEnv {
     pub fn new(cfg: RosEnvConfig) -> Result<Self, EnvError> {
         let shared = Arc::new(Shared { inbox: Mutex::new(Inbox::default()), arrived: Condvar::new() });
         let subs = Some(subscribe_observations(&cfg, &shared)?);
-        let cmd = rosrust::publish(&cfg.cmd_vel_topic, 10)
-            .map_err(|e| backend(format!("cannot advertise {}: {e}", cfg.cmd_vel_topic)))?;
+        let cmd = Some(advertise_command(&cfg)?);
         Ok(Self {
             cfg,
             shared,
             cmd,
             subs,
-            resubscriptions: 0,
             sent_at_scan: None,
             goal_placed: None,
         })
@@ -271,7 +273,18 @@ impl RosEnv {
     fn resubscribe(&mut self) -> Result<(), EnvError> {
         self.subs = None; // the old handles first, or rosrust keeps the old connection
         self.subs = Some(subscribe_observations(&self.cfg, &self.shared)?);
-        self.resubscriptions += 1;
+        Ok(())
+    }
+
+    /// Withdraws the command topic and advertises it again: the other side
+    /// of [`Self::resubscribe`]. A simulator (rosrust, like this node) whose
+    /// connection to this publisher failed counts it as connected and never
+    /// tries again; the master's update without this node, then the one with
+    /// it, make it connect anew.
+    fn readvertise(&mut self) -> Result<(), EnvError> {
+        self.cmd = None; // unregisters: the last handle to the topic
+        std::thread::sleep(Duration::from_millis(100));
+        self.cmd = Some(advertise_command(&self.cfg)?);
         Ok(())
     }
 
@@ -430,10 +443,10 @@ impl RosEnv {
     /// published before the subscriber's connection is up is lost (TCPROS
     /// connects asynchronously), and in lockstep a lost command is a step that
     /// never happens.
-    fn wait_for_command_subscriber(&self) -> Result<(), EnvError> {
+    fn wait_for_command_subscriber(&mut self) -> Result<(), EnvError> {
         let t0 = Instant::now();
         let mut next_warning = self.cfg.warn_after_s;
-        while self.cmd.subscriber_count() == 0 {
+        while self.cmd.as_ref().map_or(0, |c| c.subscriber_count()) == 0 {
             let waited = t0.elapsed().as_secs_f64();
             if waited >= self.cfg.give_up_after_s {
                 return Err(EnvError::Timeout {
@@ -446,11 +459,12 @@ impl RosEnv {
             }
             if waited >= next_warning {
                 rosrust::ros_warn!(
-                    "train_node: nobody subscribes to {} yet ({:.0} s; is sim_node running?)",
+                    "train_node: nobody subscribes to {} yet ({:.0} s; is sim_node running?); advertising it again",
                     self.cfg.cmd_vel_topic,
                     waited
                 );
                 next_warning += self.cfg.warn_after_s;
+                self.readvertise()?;
             }
             std::thread::sleep(Duration::from_millis(10));
         }
@@ -461,7 +475,8 @@ impl RosEnv {
         let mut t = Twist::default();
         t.linear.x = linear;
         t.angular.z = angular;
-        self.cmd.send(t).map_err(|e| backend(format!("cannot publish {}: {e}", self.cfg.cmd_vel_topic)))
+        let cmd = self.cmd.as_ref().ok_or_else(|| backend(format!("{} is not advertised", self.cfg.cmd_vel_topic)))?;
+        cmd.send(t).map_err(|e| backend(format!("cannot publish {}: {e}", self.cfg.cmd_vel_topic)))
     }
 }
 
