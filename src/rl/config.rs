@@ -172,6 +172,31 @@ mod tests {
         assert_eq!(paper, RlConfig::default());
     }
 
+    /// Every row kept in config/ablation (the ablation's and the screening
+    /// runs the README reports, rerun by scripts/ablation.sh) still loads:
+    /// no key renamed or removed since it was measured.
+    #[test]
+    fn every_ablation_and_screening_row_loads() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/ablation");
+        let mut files = Vec::new();
+        for dir in [root.clone(), root.join("screening")] {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "yaml") {
+                    files.push(path);
+                }
+            }
+        }
+        assert!(files.len() >= 20, "only {} rows found under {}", files.len(), root.display());
+        for f in &files {
+            let cfg = RlConfig::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+            // Each row but `paper` changes something.
+            if !f.ends_with("paper.yaml") {
+                assert_ne!(cfg, RlConfig::default(), "{} changes nothing", f.display());
+            }
+        }
+    }
+
     #[test]
     fn reward_default_follows_algorithm() {
         let dqn = RlConfig::from_yaml_str("agent: {algorithm: dqn}", Path::new("x.yaml")).unwrap();
