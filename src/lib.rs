@@ -4,11 +4,13 @@
 //! (description files, the package folder), `sim` (the simulator), `rl`
 //! (the learner), `report` (run directories, metrics, plots), `nav`
 //! (driving a trained model to a goal), `train` (one training run: run
-//! directory, trainer, kept network, summary) and `ros` (everything rosrust).
+//! directory, trainer, kept network, summary) and `ros` (everything rosrust); `master_client` is the ROS master's
+//! XML-RPC API without rosrust, under our own service server and client.
 pub mod bullet;
 pub mod cli_doc;
 pub mod cli_log;
 pub mod input_file;
+pub mod master_client;
 pub mod model;
 pub mod nav;
 pub mod report;

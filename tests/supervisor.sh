@@ -67,6 +67,17 @@ sys.exit(0 if code == 1 else 1)
 EOF
 }
 none_left() { [[ -z "$(ours "$1")" ]]; }
+# Starts a private roscore (log $work/$1), sets port, ROS_MASTER_URI and core;
+# fails (counted) unless the master answers within 20 s.
+start_master() {
+  port="$(pd_free_port)"
+  export ROS_MASTER_URI="http://localhost:$port"
+  roscore -p "$port" >"$work/$1" 2>&1 &
+  core=$!
+  wait_for 20 /usr/bin/python3 -c 'import os, xmlrpc.client; xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).getPid("/t")' 2>/dev/null && return 0
+  fail "no ROS master on port $port within 20 s (log $work/$1)"
+  return 1
+}
 # Starts `train.launch` in the discrete world for $2 episodes on a private
 # master, run folder $work/$1, output in $work/$1.log; sets run, log, launch.
 start_training() {
@@ -88,13 +99,7 @@ clean_up_training() {
 }
 
 # --- 1-4: the supervisor alone ----------------------------------------------
-port="$(pd_free_port)"
-export ROS_MASTER_URI="http://localhost:$port"
-roscore -p "$port" >"$work/roscore.log" 2>&1 &
-core=$!
-if ! wait_for 20 /usr/bin/python3 -c 'import os, xmlrpc.client; xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).getPid("/t")' 2>/dev/null; then
-  fail "no ROS master on port $port within 20 s (log $work/roscore.log)"
-fi
+start_master roscore.log
 for sig in TERM INT HUP KILL; do
   log="$work/sim_$sig.log"
   # As sim.launch starts it (respawn_on_crash:=true), parameters as
@@ -182,12 +187,8 @@ fi
 clean_up_training
 
 # --- 7: a simulator that does not subscribe to cmd_vel -------------------------
-port="$(pd_free_port)"
-export ROS_MASTER_URI="http://localhost:$port"
-roscore -p "$port" >"$work/roscore7.log" 2>&1 &
-core=$!
 sim_args=(__name:=sim_node _mode:=lockstep _world:=discrete _robot:="$here/urdf/pro_dueling_burger.urdf" _package_root:="$here")
-if wait_for 20 /usr/bin/python3 -c 'import os, xmlrpc.client; xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).getPid("/t")' 2>/dev/null; then
+if start_master roscore7.log; then
   "$sim" "${sim_args[@]}" cmd_vel:=nowhere >"$work/sim_deaf.log" 2>&1 &
   deaf=$!
   run="$work/run_deaf"
@@ -209,8 +210,6 @@ if wait_for 20 /usr/bin/python3 -c 'import os, xmlrpc.client; xmlrpc.client.Serv
   else
     fail "a simulator deaf to cmd_vel, then a normal one: the run had not finished 60 s later (log $log)"
   fi
-else
-  fail "no ROS master on port $port within 20 s (log $work/roscore7.log)"
 fi
 clean_up_training
 kill -INT "$core" 2>/dev/null; wait "$core" 2>/dev/null

@@ -545,9 +545,6 @@ impl Agent {
             return Ok(None);
         }
         let n = self.cfg.gradient_steps;
-        if n == 1 {
-            return self.gradient_step().map(Some);
-        }
         let (mut loss, mut grad_norm, mut mean_q) = (0.0f64, 0.0f64, 0.0f64);
         for _ in 0..n {
             let s = self.gradient_step()?;

@@ -20,7 +20,7 @@
 //! been written the call waits for the answer (until `give_up_after`) but
 //! never sends it again, since the server may already have acted on it.
 
-use super::service_server::master::lookup_service;
+use crate::master_client::lookup_service;
 use super::service_server::wire::{encode_header, parse_header};
 use rosrust::{RosMsg, ServicePair};
 use std::collections::HashMap;

@@ -47,17 +47,16 @@
 //!
 //! Here: the server itself (listening, the accept loop, the connection
 //! cap, shutdown on drop). Beside it: `connection` (one client's header
-//! and requests), `wire` (TCPROS framing), `master` (registration with
-//! the ROS master over XML-RPC).
+//! and requests), `wire` (TCPROS framing); registration with the ROS
+//! master over XML-RPC is `crate::master_client` (no rosrust in it).
 
 mod connection;
-pub(crate) mod master;
 #[cfg(test)]
 mod test_client;
 pub(crate) mod wire;
 
 use connection::{serve_connection, Context};
-use master::Registration;
+use crate::master_client::Registration;
 use rosrust::ServicePair;
 use std::collections::HashMap;
 use std::io;

@@ -1,6 +1,7 @@
-//! The ROS master client of the service server (`registerService`,
-//! `unregisterService`) and of the service client (`lookupService`):
-//! XML-RPC calls over HTTP/1.0, with timeouts (name resolution included) and
+//! A client of the ROS master's XML-RPC API, without rosrust: what our
+//! service server (`ros::service_server`: `registerService`,
+//! `unregisterService`) and our service client (`ros::service_client`:
+//! `lookupService`) need: XML-RPC calls over HTTP/1.0, with timeouts (name resolution included) and
 //! a cap on the answer read.
 
 use std::io::{self, Read, Write};
@@ -13,23 +14,23 @@ const MASTER_TIMEOUT: Duration = Duration::from_secs(10);
 const MAX_MASTER_ANSWER: u64 = 1024 * 1024;
 
 /// What `registerService` was called with, to undo it.
-pub(super) struct Registration {
-    pub(super) master_uri: String,
-    pub(super) caller_id: String,
-    pub(super) caller_api: String,
-    pub(super) service: String,
-    pub(super) service_api: String,
+pub(crate) struct Registration {
+    pub(crate) master_uri: String,
+    pub(crate) caller_id: String,
+    pub(crate) caller_api: String,
+    pub(crate) service: String,
+    pub(crate) service_api: String,
 }
 
 impl Registration {
-    pub(super) fn register(&self) -> Result<(), String> {
+    pub(crate) fn register(&self) -> Result<(), String> {
         let args = [&self.caller_id, &self.service, &self.service_api, &self.caller_api];
         master_call(&self.master_uri, "registerService", &args, MASTER_TIMEOUT)
             .map(drop)
             .map_err(|e| format!("registerService {} at {}: {e}", self.service, self.master_uri))
     }
 
-    pub(super) fn unregister(&self) -> Result<(), String> {
+    pub(crate) fn unregister(&self) -> Result<(), String> {
         let args = [&self.caller_id, &self.service, &self.service_api];
         master_call(&self.master_uri, "unregisterService", &args, Duration::from_secs(2))
             .map(drop)
