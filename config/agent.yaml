@@ -83,3 +83,5 @@ trainer:
   eval_every: 10               # greedy run of the task every N episodes and at the end (0: never);
                                # model.safetensors is the network of the best one (goal, then fewest steps)
   eval_runs: 3                 # greedy runs per evaluation (each with other laser noise); all must reach the goal
+  keep_within: 0.0             # a later evaluation whose mean steps are below (1 + this) x the fewest so far
+                               # replaces the kept network (0: only fewer steps do; 0.05 measured, README)

@@ -42,16 +42,14 @@ impl From<&rl::EpisodeRecord> for EpisodeRow {
 }
 
 /// The rows of `RUN/evals.csv` for the trainer's greedy runs, `best` marking
-/// each run that beat every earlier one (as the trainer chose).
-pub fn eval_rows(evals: &[rl::EvalPoint]) -> Vec<EvalRow> {
-    let mut best: Option<&rl::EvalPoint> = None;
+/// each run whose network the trainer kept when it was made (with the run's
+/// `trainer.keep_within`); the last marked one is `model.safetensors`.
+pub fn eval_rows(evals: &[rl::EvalPoint], keep_within: f64) -> Vec<EvalRow> {
     evals
         .iter()
-        .map(|e| {
-            let is_best = e.beats(best);
-            if is_best {
-                best = Some(e);
-            }
+        .enumerate()
+        .map(|(i, e)| {
+            let is_best = e.beats(rl::fewest_goal_steps(&evals[..i]), keep_within);
             EvalRow {
                 episode: e.episode,
                 runs: e.runs,

@@ -103,6 +103,15 @@ pub struct TrainerConfig {
     /// goal only if every run does. One run alone selects networks that got
     /// lucky with the noise once.
     pub eval_runs: u32,
+    /// A later evaluation in which every run reached the goal replaces the
+    /// kept network when its mean steps are below the fewest of any earlier
+    /// one times `1 + keep_within` (default `0`: only fewer steps replace
+    /// it, a tie keeping the earlier network). Meant against the winner's
+    /// curse of taking the fewest steps of some 40 noisy 3-run evaluations;
+    /// measured with `0.05` (README, "What we measured on the way": the
+    /// `final+keep_within0.05` row), it kept networks that reached the goal
+    /// about as often and drove longer, so the default stays 0.
+    pub keep_within: f64,
 }
 
 impl Default for TrainerConfig {
@@ -112,6 +121,7 @@ impl Default for TrainerConfig {
             checkpoint_every: 1,
             eval_every: 10,
             eval_runs: 3,
+            keep_within: 0.0,
         }
     }
 }
@@ -124,6 +134,9 @@ impl TrainerConfig {
         }
         if self.eval_runs == 0 {
             return Err(RlError::config("trainer.eval_runs", self.eval_runs, "must be > 0"));
+        }
+        if !(self.keep_within.is_finite() && self.keep_within >= 0.0) {
+            return Err(RlError::config("trainer.keep_within", self.keep_within, "must be a number >= 0"));
         }
         if self.checkpoint_every == 0 {
             return Err(RlError::config(

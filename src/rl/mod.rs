@@ -60,5 +60,5 @@ pub use schedule::EpsilonSchedule;
 pub use sim_env::{SimEnv, SimEnvConfig};
 pub use state::{StateBuilder, StateConfig};
 pub use task::{Task, TaskLogic};
-pub use record::{EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
+pub use record::{fewest_goal_steps, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 pub use trainer::{shaping_field, Trainer};

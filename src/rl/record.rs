@@ -70,18 +70,28 @@ pub struct EvalPoint {
 }
 
 impl EvalPoint {
-    /// `true` when `self` drove better than `other`: every run reached the
-    /// goal and not every run of `other` did, or both and `self` took fewer
-    /// steps on average.
-    pub fn beats(&self, other: Option<&EvalPoint>) -> bool {
+    /// `true` when `self`, made after the evaluations that `fewest_before`
+    /// sums up, replaces the kept network: every run reached the goal, and
+    /// either no earlier evaluation did ([`fewest_goal_steps`] is `None`) or
+    /// `self`'s mean steps are below `fewest_before * (1 + within)`. With
+    /// `within = 0` that is "fewer steps than any earlier", a tie keeping the
+    /// earlier network; with `within > 0` a later network nearly as short
+    /// replaces an earlier one ([`TrainerConfig::keep_within`](super::TrainerConfig::keep_within)).
+    pub fn beats(&self, fewest_before: Option<f64>, within: f64) -> bool {
         if self.outcome != Outcome::Goal {
             return false;
         }
-        match other {
+        match fewest_before {
             None => true,
-            Some(o) => o.outcome != Outcome::Goal || self.steps < o.steps,
+            Some(f) => self.steps < f * (1.0 + within),
         }
     }
+}
+
+/// The fewest mean steps of the evaluations in which every run reached the
+/// goal (`None` when there is none).
+pub fn fewest_goal_steps(evals: &[EvalPoint]) -> Option<f64> {
+    evals.iter().filter(|e| e.outcome == Outcome::Goal).map(|e| e.steps).reduce(f64::min)
 }
 
 /// The log line of an evaluation: `greedy runs after 40 episodes: 3/3

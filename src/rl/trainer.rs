@@ -7,7 +7,7 @@ use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::RobotEnv;
 use super::outcome::Outcome;
-use super::record::{EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
+use super::record::{fewest_goal_steps, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 use super::checkpoint::{Restored, Saved};
 use super::reward::Shaping;
 use super::task::{Task, TaskLogic};
@@ -205,7 +205,7 @@ impl Trainer {
             point.total_reward += e.total_reward / f64::from(runs);
             point.path_length_m += e.path_length_m / f64::from(runs);
         }
-        let best = point.beats(self.best());
+        let best = point.beats(fewest_goal_steps(&self.evals), self.cfg.trainer.keep_within);
         if best {
             self.best = Some((point.clone(), self.agent.online().params().to_vec()));
         }
@@ -555,17 +555,52 @@ mod tests {
             let goals = if outcome == Outcome::Goal { 3 } else { 2 };
             EvalPoint { episode: 0, runs: 3, goals, outcome, steps, total_reward: 0.0, path_length_m: 0.0 }
         };
-        assert!(p(Outcome::Goal, 90.0).beats(None));
-        assert!(!p(Outcome::Timeout, 400.0).beats(None), "only goals in every run can be kept");
-        assert!(p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 91.0))));
-        assert!(p(Outcome::Goal, 300.0).beats(Some(&p(Outcome::Collision, 50.0))));
-        assert!(!p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 90.0))), "a tie keeps the earlier network");
-        assert!(!p(Outcome::Goal, 90.0).beats(Some(&p(Outcome::Goal, 50.0))));
-        assert!(!p(Outcome::Collision, 5.0).beats(Some(&p(Outcome::Goal, 300.0))));
+        // Within 0: fewer steps than every earlier goal.
+        assert!(p(Outcome::Goal, 90.0).beats(None, 0.0));
+        assert!(!p(Outcome::Timeout, 400.0).beats(None, 0.0), "only goals in every run can be kept");
+        assert!(p(Outcome::Goal, 90.0).beats(Some(91.0), 0.0));
+        assert!(!p(Outcome::Goal, 90.0).beats(Some(90.0), 0.0), "a tie keeps the earlier network");
+        assert!(!p(Outcome::Goal, 90.0).beats(Some(50.0), 0.0));
+        // Within 5 %: a later network up to 5 % longer than the shortest so far replaces it.
+        assert!(p(Outcome::Goal, 90.0).beats(Some(90.0), 0.05));
+        assert!(p(Outcome::Goal, 104.9).beats(Some(100.0), 0.05));
+        assert!(!p(Outcome::Goal, 105.0).beats(Some(100.0), 0.05));
+        assert!(!p(Outcome::Collision, 5.0).beats(Some(300.0), 0.05));
+        // Only evaluations that reached the goal in every run set the bar.
+        let evals = [p(Outcome::Collision, 50.0), p(Outcome::Goal, 120.0), p(Outcome::Goal, 100.0), p(Outcome::Timeout, 400.0)];
+        assert_eq!(fewest_goal_steps(&evals), Some(100.0));
+        assert_eq!(fewest_goal_steps(&evals[..1]), None);
+        assert!(p(Outcome::Goal, 300.0).beats(fewest_goal_steps(&evals[..1]), 0.0));
         assert_eq!(
             p(Outcome::Goal, 250.6).to_string(),
             "greedy runs after 0 episodes: 3/3 reached the goal, mean 251 steps, 0.00 m"
         );
+    }
+
+    /// With `keep_within` above 0, each later evaluation nearly as short as
+    /// the shortest so far takes over: here every goal is one step, so the
+    /// kept network is that of the last evaluation that reached it, and
+    /// `evals.csv` marks each one that took over.
+    #[test]
+    fn a_later_network_nearly_as_short_replaces_the_kept_one() {
+        let mut cfg = small_cfg(Algorithm::ProDueling);
+        cfg.trainer.eval_every = 5;
+        cfg.trainer.eval_runs = 2;
+        cfg.trainer.keep_within = 0.05;
+        cfg.agent.learning_starts = 4;
+        cfg.agent.batch_size = 4;
+        let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
+        let mut tr = Trainer::new(cfg, task).unwrap();
+        tr.run(&mut KinematicEnv::new(3.0, vec![]), 32, &mut |_| Ok(()), None).unwrap();
+        let goals: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.outcome == Outcome::Goal).collect();
+        assert!(goals.len() >= 2, "fewer than two greedy runs reached the goal: {:?}", tr.evals());
+        assert!(goals.iter().all(|e| e.steps == 1.0));
+        assert_eq!(tr.best(), goals.last().copied());
+        let rows = crate::report::eval_rows(tr.evals(), 0.05);
+        let marked: Vec<u32> = rows.iter().filter(|r| r.best).map(|r| r.episode).collect();
+        assert_eq!(marked, goals.iter().map(|e| e.episode).collect::<Vec<_>>());
+        let strict = crate::report::eval_rows(tr.evals(), 0.0);
+        assert_eq!(strict.iter().filter(|r| r.best).count(), 1, "with keep_within 0 only the first goal is marked");
     }
 
     #[test]
@@ -573,11 +608,13 @@ mod tests {
         let dir = temp_dir("best");
         let path = dir.join("checkpoints/last.safetensors");
         // A goal one step ahead: every greedy run reaches it in one step, so
-        // the first evaluation stays the best (a tie keeps the earlier
-        // network) while learning goes on changing the network.
+        // with keep_within 0 the first evaluation stays the best (a tie
+        // keeps the earlier network) while learning goes on changing the
+        // network.
         let mut cfg = small_cfg(Algorithm::ProDueling);
         cfg.trainer.eval_every = 5;
         cfg.trainer.eval_runs = 2;
+        cfg.trainer.keep_within = 0.0;
         cfg.agent.learning_starts = 4;
         cfg.agent.batch_size = 4;
         let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };

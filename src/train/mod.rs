@@ -95,6 +95,32 @@ pub fn resolve_config(path: &Path, over: &Overrides, task: &TaskSpec) -> anyhow:
     Ok((cfg, episodes))
 }
 
+/// Training episodes in a row without a goal after which [`trap_warning`]
+/// speaks, and again after each as many more.
+pub const TRAP_WARNING_EVERY: u32 = 100;
+
+/// Training episodes since the last one that reached the goal (all of them
+/// when none did).
+pub fn episodes_since_goal(records: &[rl::EpisodeRecord]) -> u32 {
+    let n = records.iter().rev().take_while(|r| r.outcome != rl::Outcome::Goal).count();
+    u32::try_from(n).unwrap_or(u32::MAX)
+}
+
+/// The warning after `since_goal` training episodes in a row without a goal,
+/// at every [`TRAP_WARNING_EVERY`]th: the run may be in the heading-reward
+/// trap of Eq. 5 (README, "What the trap is"), which some seeds of the
+/// configurations the README measured fall into and leave late or never.
+pub fn trap_warning(since_goal: u32) -> Option<String> {
+    (since_goal > 0 && since_goal % TRAP_WARNING_EVERY == 0).then(|| {
+        format!(
+            "no goal in the last {since_goal} training episodes: the agent may be caught in the heading-reward \
+             trap (Eq. 5 pays +C for any heading within 90 degrees of the goal, so it can wander with the goal \
+             ahead until it first reaches it; README, \"What the trap is\"); the run goes on and may still \
+             leave it, or train again with another seed"
+        )
+    })
+}
+
 /// The run directory a launch file uses: `<root>/runs/<task>_<algorithm>_seed<seed>`.
 pub fn default_run_dir(root: &Path, task: &str, algorithm: &str, seed: u64) -> PathBuf {
     root.join("runs").join(format!("{task}_{algorithm}_seed{seed}"))
@@ -222,13 +248,15 @@ impl TrainingRun {
         let t0 = Instant::now();
         let total = self.episodes;
         let mut evals = self.trainer.evals().to_vec();
+        let keep_within = self.trainer.config().trainer.keep_within;
+        let mut since_goal = episodes_since_goal(self.trainer.records());
         let run = &mut self.run;
         let mut on_progress = |p: rl::Progress<'_>| -> Result<(), RlError> {
             let r = match p {
                 rl::Progress::Episode(r) => r,
                 rl::Progress::Eval { point, best } => {
                     evals.push(point.clone());
-                    run.write_evals(&report::eval_rows(&evals))
+                    run.write_evals(&report::eval_rows(&evals, keep_within))
                         .map_err(|e| RlError::Callback { episode: point.episode, message: e.to_string() })?;
                     console.info(&format!("{point}{}", if best { " (best so far: kept)" } else { "" }));
                     return Ok(());
@@ -248,6 +276,10 @@ impl TrainingRun {
                 100.0 * row.success_rate_rolling,
                 r.env_steps_per_s
             ));
+            since_goal = if r.outcome == rl::Outcome::Goal { 0 } else { since_goal + 1 };
+            if let Some(line) = trap_warning(since_goal) {
+                console.warn(&line);
+            }
             if console.stop_requested() {
                 stop.store(true, Ordering::Relaxed);
             }
@@ -386,6 +418,35 @@ mod tests {
             checkpoints: true,
             hint: "the hint".into(),
         }
+    }
+
+    /// The trap warning counts from the last goal, also across a resume
+    /// (from the records), and speaks at 100, 200, ... episodes without one.
+    #[test]
+    fn a_hundred_episodes_without_a_goal_bring_the_trap_warning() {
+        let rec = |episode, outcome| rl::EpisodeRecord {
+            episode,
+            steps: 400,
+            total_reward: 0.0,
+            outcome,
+            epsilon: 0.05,
+            mean_loss: None,
+            wall_time_s: 0.0,
+            env_steps_per_s: 0.0,
+            path_length_m: 0.0,
+            learn_steps: 0,
+        };
+        assert_eq!(episodes_since_goal(&[]), 0);
+        let mut records: Vec<_> = (0..30).map(|e| rec(e, rl::Outcome::Collision)).collect();
+        assert_eq!(episodes_since_goal(&records), 30);
+        records.push(rec(30, rl::Outcome::Goal));
+        assert_eq!(episodes_since_goal(&records), 0);
+        records.extend((31..43).map(|e| rec(e, rl::Outcome::Timeout)));
+        assert_eq!(episodes_since_goal(&records), 12);
+        let spoken: Vec<u32> = (0..=350).filter(|&n| trap_warning(n).is_some()).collect();
+        assert_eq!(spoken, [100, 200, 300]);
+        let line = trap_warning(200).unwrap();
+        assert!(line.contains("no goal in the last 200 training episodes") && line.contains("What the trap is"), "{line}");
     }
 
     #[test]
