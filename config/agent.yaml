@@ -51,6 +51,9 @@ agent:
     end: 0.05
     decay: 0.999               # per unit (exponential): Table II's "attenuation factor" 0.999, per step
     duration: 150              # units from start to end (linear)
+    restart_after: null        # training episodes in a row without a goal after which epsilon starts
+    restart_epsilon: 0.5       #   again from restart_epsilon (null: never; not in the paper; README,
+                               #   "What the trap is")
 
 state:
   sectors: 12                  # 12 sector minima ...

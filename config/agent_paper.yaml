@@ -48,6 +48,9 @@ agent:
     end: 0.05
     decay: 0.98                # per unit (exponential)
     duration: 150              # units from start to end (linear)
+    restart_after: null        # training episodes in a row without a goal after which epsilon starts
+    restart_epsilon: 0.5       #   again from restart_epsilon (null: never; not in the paper; README,
+                               #   "What the trap is")
 
 state:
   sectors: 12                  # 12 sector minima ...

@@ -342,6 +342,17 @@ pub struct Counters {
     pub learn_steps: u64,
     /// Episodes finished ([`Agent::end_episode`] calls).
     pub episodes: u64,
+    /// Episodes and environment steps at the last restart of the epsilon
+    /// schedule ([`Agent::restart_exploration`]); `None` before any.
+    #[serde(default)]
+    pub exploration_restart: Option<RestartPoint>,
+}
+
+/// Where the epsilon schedule last started again ([`Counters::exploration_restart`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct RestartPoint {
+    pub episodes: u64,
+    pub env_steps: u64,
 }
 
 /// A DQN-family agent: networks, optimizer, replay, RNG and counters.
@@ -431,9 +442,19 @@ impl Agent {
 
     /// Current exploration rate.
     pub fn epsilon(&self) -> f64 {
+        let c = &self.counters;
+        let r = c.exploration_restart.unwrap_or_default();
         self.cfg
             .exploration
-            .epsilon(self.counters.episodes, self.counters.env_steps)
+            .epsilon_since(c.exploration_restart.is_some(), c.episodes - r.episodes, c.env_steps - r.env_steps)
+    }
+
+    /// Starts the epsilon schedule again from `exploration.restart_epsilon`
+    /// (the trainer calls it after `exploration.restart_after` episodes in a
+    /// row without a goal).
+    pub fn restart_exploration(&mut self) {
+        self.counters.exploration_restart =
+            Some(RestartPoint { episodes: self.counters.episodes, env_steps: self.counters.env_steps });
     }
 
     /// Current importance-sampling exponent (prioritized replay).

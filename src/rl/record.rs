@@ -88,6 +88,13 @@ impl EvalPoint {
     }
 }
 
+/// Training episodes since the last one that reached the goal (all of them
+/// when none did).
+pub fn episodes_since_goal(records: &[EpisodeRecord]) -> u32 {
+    let n = records.iter().rev().take_while(|r| r.outcome != Outcome::Goal).count();
+    u32::try_from(n).unwrap_or(u32::MAX)
+}
+
 /// The fewest mean steps of the evaluations in which every run reached the
 /// goal (`None` when there is none).
 pub fn fewest_goal_steps(evals: &[EvalPoint]) -> Option<f64> {

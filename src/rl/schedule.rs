@@ -47,6 +47,14 @@ pub struct EpsilonSchedule {
     pub decay: f64,
     /// Units from `start` to `end` for `linear` (default: `150`).
     pub duration: u64,
+    /// Training episodes in a row without a goal after which the schedule
+    /// starts again from `restart_epsilon`, counting its units from there
+    /// (default `null`: never). Not in the paper: against the heading-reward
+    /// trap of Eq. 5, in which a network that has never reached the goal
+    /// wanders with the goal ahead (README, "What the trap is").
+    pub restart_after: Option<u32>,
+    /// Epsilon a restart starts from (default `0.5`).
+    pub restart_epsilon: f64,
 }
 
 impl Default for EpsilonSchedule {
@@ -58,11 +66,30 @@ impl Default for EpsilonSchedule {
             end: 0.05,
             decay: 0.98,
             duration: 150,
+            restart_after: None,
+            restart_epsilon: 0.5,
         }
     }
 }
 
 impl EpsilonSchedule {
+    /// Epsilon `episodes` finished episodes and `steps` environment steps
+    /// after the schedule's last restart ([`Self::restart_after`]), or after
+    /// the start of training when `restarted` is `false`.
+    pub fn epsilon_since(&self, restarted: bool, episodes: u64, steps: u64) -> f64 {
+        if restarted {
+            Self { start: self.restart_epsilon, ..self.clone() }.epsilon(episodes, steps)
+        } else {
+            self.epsilon(episodes, steps)
+        }
+    }
+
+    /// `true` when `since_goal` training episodes in a row without a goal
+    /// restart the schedule (every [`Self::restart_after`]th).
+    pub fn restarts_after(&self, since_goal: u32) -> bool {
+        self.restart_after.is_some_and(|k| since_goal > 0 && since_goal % k == 0)
+    }
+
     /// Epsilon after `episodes` finished episodes and `steps` environment steps.
     pub fn epsilon(&self, episodes: u64, steps: u64) -> f64 {
         let n = match self.unit {
@@ -95,6 +122,12 @@ impl EpsilonSchedule {
         if !(self.decay > 0.0 && self.decay <= 1.0) {
             return Err(RlError::config("exploration.decay", self.decay, "must be in (0, 1]"));
         }
+        if self.restart_after == Some(0) {
+            return Err(RlError::config("exploration.restart_after", 0, "must be > 0 (null: never)"));
+        }
+        if !(0.0..=1.0).contains(&self.restart_epsilon) {
+            return Err(RlError::config("exploration.restart_epsilon", self.restart_epsilon, "must be in [0, 1]"));
+        }
         Ok(())
     }
 }
@@ -109,6 +142,20 @@ mod tests {
         assert_eq!(s.epsilon(0, 12345), 1.0);
         assert!((s.epsilon(10, 0) - 0.98f64.powi(10)).abs() < 1e-12);
         assert_eq!(s.epsilon(1000, 0), 0.05);
+    }
+
+    #[test]
+    fn a_restart_starts_again_from_restart_epsilon() {
+        let s = EpsilonSchedule { unit: DecayUnit::Step, decay: 0.999, restart_after: Some(100), restart_epsilon: 0.5, ..Default::default() };
+        assert_eq!(s.epsilon_since(false, 0, 0), 1.0);
+        assert_eq!(s.epsilon_since(true, 0, 0), 0.5);
+        assert!((s.epsilon_since(true, 3, 100) - 0.5 * 0.999f64.powi(100)).abs() < 1e-12);
+        assert_eq!(s.epsilon_since(true, 0, 100_000), 0.05);
+        let fired: Vec<u32> = (0..=300).filter(|&n| s.restarts_after(n)).collect();
+        assert_eq!(fired, [100, 200, 300]);
+        assert!(!EpsilonSchedule::default().restarts_after(100), "no restart unless asked for");
+        assert!(EpsilonSchedule { restart_after: Some(0), ..Default::default() }.validate().is_err());
+        assert!(EpsilonSchedule { restart_epsilon: 1.5, ..Default::default() }.validate().is_err());
     }
 
     #[test]

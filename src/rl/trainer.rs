@@ -7,7 +7,7 @@ use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::RobotEnv;
 use super::outcome::Outcome;
-use super::record::{fewest_goal_steps, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
+use super::record::{episodes_since_goal, fewest_goal_steps, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 use super::checkpoint::{Restored, Saved};
 use super::reward::Shaping;
 use super::task::{Task, TaskLogic};
@@ -402,6 +402,9 @@ impl Trainer {
             learn_steps: self.agent.counters().learn_steps,
         };
         self.records.push(rec.clone());
+        if self.cfg.agent.exploration.restarts_after(episodes_since_goal(&self.records)) {
+            self.agent.restart_exploration();
+        }
         Ok(Some(rec))
     }
 
@@ -547,6 +550,40 @@ mod tests {
             assert_eq!(strip(a.records()), strip(b.records()));
             let _ = std::fs::remove_dir_all(&dir);
         }
+    }
+
+    /// `exploration.restart_after`: after every 3 timeouts in a row epsilon
+    /// starts again from `restart_epsilon`; the restart is in the checkpoint,
+    /// so a resumed run goes on identically.
+    #[test]
+    fn episodes_without_a_goal_restart_exploration_across_a_resume() {
+        let dir = temp_dir("restart");
+        let path = dir.join("checkpoints/last.safetensors");
+        let mut cfg = small_cfg(Algorithm::ProDueling);
+        cfg.agent.exploration.unit = crate::rl::schedule::DecayUnit::Step;
+        cfg.agent.exploration.decay = 0.9;
+        cfg.agent.exploration.restart_after = Some(3);
+        cfg.agent.exploration.restart_epsilon = 0.5;
+        cfg.trainer.eval_every = 0;
+        // A goal out of reach in 8 steps: every episode times out.
+        let task = Task { start: Pose2::new(-1.0, -1.0, 0.3), goal: [1.0, 1.0], max_steps: 8 };
+        let env = || KinematicEnv::new(3.0, vec![]);
+        let mut a = Trainer::new(cfg, task).unwrap();
+        a.set_checkpoint_path(Some(path.clone()));
+        a.run(&mut env(), 4, &mut |_| Ok(()), None).unwrap();
+        let mut b = Trainer::resume(&path).unwrap();
+        assert_eq!(b.agent().counters(), a.agent().counters());
+        a.run(&mut env(), 7, &mut |_| Ok(()), None).unwrap();
+        b.run(&mut env(), 7, &mut |_| Ok(()), None).unwrap();
+        assert!(a.records().iter().all(|r| r.outcome == Outcome::Timeout && r.steps == 8));
+        let eps: Vec<f64> = a.records().iter().map(|r| r.epsilon).collect();
+        assert_eq!(eps[0], 1.0);
+        assert!((eps[1] - 0.9f64.powi(8)).abs() < 1e-12, "{eps:?}");
+        assert_eq!((eps[3], eps[6]), (0.5, 0.5), "restarted after episodes 3 and 6: {eps:?}");
+        assert!((eps[4] - 0.5 * 0.9f64.powi(8)).abs() < 1e-12, "{eps:?}");
+        assert_eq!(strip(a.records()), strip(b.records()));
+        assert_same_agent(&a.agent, &b.agent);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -99,13 +99,6 @@ pub fn resolve_config(path: &Path, over: &Overrides, task: &TaskSpec) -> anyhow:
 /// speaks, and again after each as many more.
 pub const TRAP_WARNING_EVERY: u32 = 100;
 
-/// Training episodes since the last one that reached the goal (all of them
-/// when none did).
-pub fn episodes_since_goal(records: &[rl::EpisodeRecord]) -> u32 {
-    let n = records.iter().rev().take_while(|r| r.outcome != rl::Outcome::Goal).count();
-    u32::try_from(n).unwrap_or(u32::MAX)
-}
-
 /// The warning after `since_goal` training episodes in a row without a goal,
 /// at every [`TRAP_WARNING_EVERY`]th: the run may be in the heading-reward
 /// trap of Eq. 5 (README, "What the trap is"), which some seeds of the
@@ -249,7 +242,7 @@ impl TrainingRun {
         let total = self.episodes;
         let mut evals = self.trainer.evals().to_vec();
         let keep_within = self.trainer.config().trainer.keep_within;
-        let mut since_goal = episodes_since_goal(self.trainer.records());
+        let mut since_goal = rl::episodes_since_goal(self.trainer.records());
         let run = &mut self.run;
         let mut on_progress = |p: rl::Progress<'_>| -> Result<(), RlError> {
             let r = match p {
@@ -436,13 +429,13 @@ mod tests {
             path_length_m: 0.0,
             learn_steps: 0,
         };
-        assert_eq!(episodes_since_goal(&[]), 0);
+        assert_eq!(rl::episodes_since_goal(&[]), 0);
         let mut records: Vec<_> = (0..30).map(|e| rec(e, rl::Outcome::Collision)).collect();
-        assert_eq!(episodes_since_goal(&records), 30);
+        assert_eq!(rl::episodes_since_goal(&records), 30);
         records.push(rec(30, rl::Outcome::Goal));
-        assert_eq!(episodes_since_goal(&records), 0);
+        assert_eq!(rl::episodes_since_goal(&records), 0);
         records.extend((31..43).map(|e| rec(e, rl::Outcome::Timeout)));
-        assert_eq!(episodes_since_goal(&records), 12);
+        assert_eq!(rl::episodes_since_goal(&records), 12);
         let spoken: Vec<u32> = (0..=350).filter(|&n| trap_warning(n).is_some()).collect();
         assert_eq!(spoken, [100, 200, 300]);
         let line = trap_warning(200).unwrap();

@@ -1,0 +1,17 @@
+# Screening row of the README ("What we measured on the way"): the row
+# final+n_step5+target500+eps_decay0.9997 with exploration.restart_after: 100
+# (epsilon starts again from 0.5 after 100 training episodes in a row
+# without a goal), run on the seeds that row left in the heading-reward trap.
+agent:
+  gamma: 0.99
+  n_step: 5
+  target_update_every: 500
+  replay:
+    capacity: 100000
+  exploration:
+    restart_after: 100
+    restart_epsilon: 0.5
+    unit: step
+    decay: 0.9997
+reward:
+  goal: 1000.0
