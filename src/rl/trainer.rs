@@ -614,20 +614,26 @@ mod tests {
         );
     }
 
+    /// A trainer whose task's goal is one step ahead, evaluated every 5
+    /// episodes with 2 greedy runs, with `keep_within`.
+    fn one_step_goal_trainer(keep_within: f64) -> Trainer {
+        let mut cfg = small_cfg(Algorithm::ProDueling);
+        cfg.trainer.eval_every = 5;
+        cfg.trainer.eval_runs = 2;
+        cfg.trainer.keep_within = keep_within;
+        cfg.agent.learning_starts = 4;
+        cfg.agent.batch_size = 4;
+        let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
+        Trainer::new(cfg, task).unwrap()
+    }
+
     /// With `keep_within` above 0, each later evaluation nearly as short as
     /// the shortest so far takes over: here every goal is one step, so the
     /// kept network is that of the last evaluation that reached it, and
     /// `evals.csv` marks each one that took over.
     #[test]
     fn a_later_network_nearly_as_short_replaces_the_kept_one() {
-        let mut cfg = small_cfg(Algorithm::ProDueling);
-        cfg.trainer.eval_every = 5;
-        cfg.trainer.eval_runs = 2;
-        cfg.trainer.keep_within = 0.05;
-        cfg.agent.learning_starts = 4;
-        cfg.agent.batch_size = 4;
-        let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
-        let mut tr = Trainer::new(cfg, task).unwrap();
+        let mut tr = one_step_goal_trainer(0.05);
         tr.run(&mut KinematicEnv::new(3.0, vec![]), 32, &mut |_| Ok(()), None).unwrap();
         let goals: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.outcome == Outcome::Goal).collect();
         assert!(goals.len() >= 2, "fewer than two greedy runs reached the goal: {:?}", tr.evals());
@@ -648,15 +654,8 @@ mod tests {
         // with keep_within 0 the first evaluation stays the best (a tie
         // keeps the earlier network) while learning goes on changing the
         // network.
-        let mut cfg = small_cfg(Algorithm::ProDueling);
-        cfg.trainer.eval_every = 5;
-        cfg.trainer.eval_runs = 2;
-        cfg.trainer.keep_within = 0.0;
-        cfg.agent.learning_starts = 4;
-        cfg.agent.batch_size = 4;
-        let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
         let env = || KinematicEnv::new(3.0, vec![]);
-        let mut tr = Trainer::new(cfg, task).unwrap();
+        let mut tr = one_step_goal_trainer(0.0);
         tr.set_checkpoint_path(Some(path.clone()));
         let mut seen = Vec::new();
         tr.run(&mut env(), 32, &mut |p| {
