@@ -45,11 +45,14 @@ impl From<&rl::EpisodeRecord> for EpisodeRow {
 /// each run whose network the trainer kept when it was made (with the run's
 /// `trainer.keep_within`); the last marked one is `model.safetensors`.
 pub fn eval_rows(evals: &[rl::EvalPoint], keep_within: f64) -> Vec<EvalRow> {
+    let mut fewest: Option<f64> = None;
     evals
         .iter()
-        .enumerate()
-        .map(|(i, e)| {
-            let is_best = e.beats(rl::fewest_goal_steps(&evals[..i]), keep_within);
+        .map(|e| {
+            let is_best = e.beats(fewest, keep_within);
+            if e.outcome == rl::Outcome::Goal {
+                fewest = Some(fewest.map_or(e.steps, |f| f.min(e.steps)));
+            }
             EvalRow {
                 episode: e.episode,
                 runs: e.runs,

@@ -77,11 +77,7 @@ impl EpsilonSchedule {
     /// after the schedule's last restart ([`Self::restart_after`]), or after
     /// the start of training when `restarted` is `false`.
     pub fn epsilon_since(&self, restarted: bool, episodes: u64, steps: u64) -> f64 {
-        if restarted {
-            Self { start: self.restart_epsilon, ..self.clone() }.epsilon(episodes, steps)
-        } else {
-            self.epsilon(episodes, steps)
-        }
+        self.epsilon_from(if restarted { self.restart_epsilon } else { self.start }, episodes, steps)
     }
 
     /// `true` when `since_goal` training episodes in a row without a goal
@@ -92,13 +88,18 @@ impl EpsilonSchedule {
 
     /// Epsilon after `episodes` finished episodes and `steps` environment steps.
     pub fn epsilon(&self, episodes: u64, steps: u64) -> f64 {
+        self.epsilon_from(self.start, episodes, steps)
+    }
+
+    /// The schedule's epsilon with `start` in place of [`Self::start`].
+    fn epsilon_from(&self, start: f64, episodes: u64, steps: u64) -> f64 {
         let n = match self.unit {
             DecayUnit::Episode => episodes,
             DecayUnit::Step => steps,
         };
         match self.kind {
             DecayKind::Exponential => {
-                let e = self.start * self.decay.powf(n as f64);
+                let e = start * self.decay.powf(n as f64);
                 e.max(self.end)
             }
             DecayKind::Linear => {
@@ -106,7 +107,7 @@ impl EpsilonSchedule {
                     return self.end;
                 }
                 let frac = (n as f64 / self.duration as f64).min(1.0);
-                self.start + (self.end - self.start) * frac
+                start + (self.end - start) * frac
             }
         }
     }

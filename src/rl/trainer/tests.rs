@@ -1,0 +1,459 @@
+//! Tests of the trainer: episodes, checkpoints and resumes, greedy
+//! evaluations and the kept network, exploration restarts.
+
+use super::*;
+use crate::rl::agent::Algorithm;
+use crate::rl::test_env::KinematicEnv;
+
+fn small_cfg(algorithm: Algorithm) -> RlConfig {
+    let mut c = RlConfig::default();
+    c.agent.algorithm = algorithm;
+    c.agent.hidden = [24, 16];
+    c.agent.batch_size = 16;
+    c.agent.learning_starts = 32;
+    c.agent.target_update_every = 20;
+    c.agent.replay.capacity = 300;
+    c.agent.exploration.decay = 0.7;
+    c.trainer.max_steps = 60;
+    c
+}
+
+fn small_task() -> Task {
+    Task { start: Pose2::new(-1.0, -1.0, 0.3), goal: [1.0, 1.0], max_steps: 60 }
+}
+
+fn small_env() -> KinematicEnv {
+    KinematicEnv::new(3.0, vec![(0.0, 0.0, 0.3)])
+}
+
+fn temp_dir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("pd_rl_{tag}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn assert_same_agent(a: &Agent, b: &Agent) {
+    assert_eq!(a.online().params(), b.online().params());
+    assert_eq!(a.target().params(), b.target().params());
+    assert_eq!(a.learner.adam, b.learner.adam);
+    assert_eq!(a.replay, b.replay);
+    assert_eq!(a.counters(), b.counters());
+    assert_eq!(a.rng, b.rng);
+}
+
+/// A record without its wall-clock fields, floats as bits.
+type Stripped = (u32, u32, u64, Outcome, u64, Option<u64>, u64);
+
+fn strip(r: &[EpisodeRecord]) -> Vec<Stripped> {
+    r.iter()
+        .map(|r| (r.episode, r.steps, r.total_reward.to_bits(), r.outcome, r.epsilon.to_bits(), r.mean_loss.map(f64::to_bits), r.learn_steps))
+        .collect()
+}
+
+#[test]
+fn geodesic_shaping_changes_learning_not_the_records() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.reward.shaping = Shaping::Geodesic;
+    // Without the field the run says what is missing.
+    let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
+    let e = t.run(&mut small_env(), 1, &mut |_| Ok(()), None).unwrap_err();
+    assert!(e.to_string().contains("reward.shaping"), "{e}");
+
+    let open = World { name: "open".into(), models: Vec::new(), source: Default::default() };
+    let field = shaping_field(&cfg, &open, small_task().goal, 0.105).expect("geodesic asks for a field");
+    assert!(shaping_field(&small_cfg(Algorithm::ProDueling), &open, [0.0, 0.0], 0.105).is_none());
+    let mut shaped = Trainer::new(cfg, small_task()).unwrap();
+    shaped.set_shaping_field(Some(field));
+    let mut plain = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+    shaped.run(&mut small_env(), 6, &mut |_| Ok(()), None).unwrap();
+    plain.run(&mut small_env(), 6, &mut |_| Ok(()), None).unwrap();
+    // Episode 0 is pure exploration: same actions, and the record keeps
+    // the unshaped return.
+    let (a, b) = (&shaped.records()[0], &plain.records()[0]);
+    assert_eq!((a.steps, a.total_reward, a.outcome), (b.steps, b.total_reward, b.outcome));
+    // What the agent learned from differs.
+    let losses = |t: &Trainer| t.records().iter().map(|r| r.mean_loss).collect::<Vec<_>>();
+    assert_ne!(losses(&shaped), losses(&plain));
+}
+
+#[test]
+fn checkpoint_round_trip_continues_identically() {
+    for alg in [Algorithm::ProDueling, Algorithm::Dqn] {
+        let dir = temp_dir(&format!("ckpt_{}", alg.as_str()));
+        let path = dir.join("checkpoints/last.safetensors");
+        let mut a = Trainer::new(small_cfg(alg), small_task()).unwrap();
+        a.set_checkpoint_path(Some(path.clone()));
+        a.run(&mut small_env(), 5, &mut |_| Ok(()), None).unwrap();
+        assert!(a.agent().counters().learn_steps > 0, "learning must have started");
+        assert!(path.exists() && path.with_extension("json").exists());
+        assert!(!dir.join("checkpoints/last.safetensors.tmp").exists());
+
+        let mut b = Trainer::resume(&path).unwrap();
+        assert_same_agent(&a.agent, &b.agent);
+        assert_eq!(b.episodes_done(), 5);
+        assert_eq!(strip(a.records()), strip(b.records()));
+        assert_eq!(b.config(), a.config());
+
+        // Same greedy actions on many states.
+        for k in 0..50 {
+            let s: Vec<f32> = (0..14).map(|i| ((k * 14 + i) as f32 * 0.77).sin().abs()).collect();
+            assert_eq!(a.agent_mut().greedy(&s).unwrap(), b.agent_mut().greedy(&s).unwrap());
+        }
+        // Training continues bit-identically.
+        a.run(&mut small_env(), 9, &mut |_| Ok(()), None).unwrap();
+        b.run(&mut small_env(), 9, &mut |_| Ok(()), None).unwrap();
+        assert_same_agent(&a.agent, &b.agent);
+        assert_eq!(strip(a.records()), strip(b.records()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// `exploration.restart_after`: after every 3 timeouts in a row epsilon
+/// starts again from `restart_epsilon`; the restart is in the checkpoint,
+/// so a resumed run goes on identically.
+#[test]
+fn episodes_without_a_goal_restart_exploration_across_a_resume() {
+    let dir = temp_dir("restart");
+    let path = dir.join("checkpoints/last.safetensors");
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.agent.exploration.unit = crate::rl::schedule::DecayUnit::Step;
+    cfg.agent.exploration.decay = 0.9;
+    cfg.agent.exploration.restart_after = Some(3);
+    cfg.agent.exploration.restart_epsilon = 0.5;
+    cfg.trainer.eval_every = 0;
+    // A goal out of reach in 8 steps: every episode times out.
+    let task = Task { start: Pose2::new(-1.0, -1.0, 0.3), goal: [1.0, 1.0], max_steps: 8 };
+    let env = || KinematicEnv::new(3.0, vec![]);
+    let mut a = Trainer::new(cfg, task).unwrap();
+    a.set_checkpoint_path(Some(path.clone()));
+    a.run(&mut env(), 4, &mut |_| Ok(()), None).unwrap();
+    let mut b = Trainer::resume(&path).unwrap();
+    assert_eq!(b.agent().counters(), a.agent().counters());
+    a.run(&mut env(), 7, &mut |_| Ok(()), None).unwrap();
+    b.run(&mut env(), 7, &mut |_| Ok(()), None).unwrap();
+    assert!(a.records().iter().all(|r| r.outcome == Outcome::Timeout && r.steps == 8));
+    let eps: Vec<f64> = a.records().iter().map(|r| r.epsilon).collect();
+    assert_eq!(eps[0], 1.0);
+    assert!((eps[1] - 0.9f64.powi(8)).abs() < 1e-12, "{eps:?}");
+    assert_eq!((eps[3], eps[6]), (0.5, 0.5), "restarted after episodes 3 and 6: {eps:?}");
+    assert!((eps[4] - 0.5 * 0.9f64.powi(8)).abs() < 1e-12, "{eps:?}");
+    assert_eq!(strip(a.records()), strip(b.records()));
+    assert_same_agent(&a.agent, &b.agent);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn eval_point_order() {
+    let p = |outcome, steps| {
+        let goals = if outcome == Outcome::Goal { 3 } else { 2 };
+        EvalPoint { episode: 0, runs: 3, goals, outcome, steps, total_reward: 0.0, path_length_m: 0.0 }
+    };
+    // Within 0: fewer steps than every earlier goal.
+    assert!(p(Outcome::Goal, 90.0).beats(None, 0.0));
+    assert!(!p(Outcome::Timeout, 400.0).beats(None, 0.0), "only goals in every run can be kept");
+    assert!(p(Outcome::Goal, 90.0).beats(Some(91.0), 0.0));
+    assert!(!p(Outcome::Goal, 90.0).beats(Some(90.0), 0.0), "a tie keeps the earlier network");
+    assert!(!p(Outcome::Goal, 90.0).beats(Some(50.0), 0.0));
+    // Within 5 %: a later network up to 5 % longer than the shortest so far replaces it.
+    assert!(p(Outcome::Goal, 90.0).beats(Some(90.0), 0.05));
+    assert!(p(Outcome::Goal, 104.9).beats(Some(100.0), 0.05));
+    assert!(!p(Outcome::Goal, 105.0).beats(Some(100.0), 0.05));
+    assert!(!p(Outcome::Collision, 5.0).beats(Some(300.0), 0.05));
+    // Only evaluations that reached the goal in every run set the bar.
+    let evals = [p(Outcome::Collision, 50.0), p(Outcome::Goal, 120.0), p(Outcome::Goal, 100.0), p(Outcome::Timeout, 400.0)];
+    assert_eq!(fewest_goal_steps(&evals), Some(100.0));
+    assert_eq!(fewest_goal_steps(&evals[..1]), None);
+    assert!(p(Outcome::Goal, 300.0).beats(fewest_goal_steps(&evals[..1]), 0.0));
+    assert_eq!(
+        p(Outcome::Goal, 250.6).to_string(),
+        "greedy runs after 0 episodes: 3/3 reached the goal, mean 251 steps, 0.00 m"
+    );
+}
+
+/// A trainer whose task's goal is one step ahead, evaluated every 5
+/// episodes with 2 greedy runs, with `keep_within`.
+fn one_step_goal_trainer(keep_within: f64) -> Trainer {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.trainer.eval_every = 5;
+    cfg.trainer.eval_runs = 2;
+    cfg.trainer.keep_within = keep_within;
+    cfg.agent.learning_starts = 4;
+    cfg.agent.batch_size = 4;
+    let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
+    Trainer::new(cfg, task).unwrap()
+}
+
+/// With `keep_within` above 0, each later evaluation nearly as short as
+/// the shortest so far takes over: here every goal is one step, so the
+/// kept network is that of the last evaluation that reached it, and
+/// `evals.csv` marks each one that took over.
+#[test]
+fn a_later_network_nearly_as_short_replaces_the_kept_one() {
+    let mut tr = one_step_goal_trainer(0.05);
+    tr.run(&mut KinematicEnv::new(3.0, vec![]), 32, &mut |_| Ok(()), None).unwrap();
+    let goals: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.outcome == Outcome::Goal).collect();
+    assert!(goals.len() >= 2, "fewer than two greedy runs reached the goal: {:?}", tr.evals());
+    assert!(goals.iter().all(|e| e.steps == 1.0));
+    assert_eq!(tr.best(), goals.last().copied());
+    let rows = crate::report::eval_rows(tr.evals(), 0.05);
+    let marked: Vec<u32> = rows.iter().filter(|r| r.best).map(|r| r.episode).collect();
+    assert_eq!(marked, goals.iter().map(|e| e.episode).collect::<Vec<_>>());
+    let strict = crate::report::eval_rows(tr.evals(), 0.0);
+    assert_eq!(strict.iter().filter(|r| r.best).count(), 1, "with keep_within 0 only the first goal is marked");
+}
+
+#[test]
+fn greedy_runs_keep_the_best_network_across_a_resume() {
+    let dir = temp_dir("best");
+    let path = dir.join("checkpoints/last.safetensors");
+    // A goal one step ahead: every greedy run reaches it in one step, so
+    // with keep_within 0 the first evaluation stays the best (a tie
+    // keeps the earlier network) while learning goes on changing the
+    // network.
+    let env = || KinematicEnv::new(3.0, vec![]);
+    let mut tr = one_step_goal_trainer(0.0);
+    tr.set_checkpoint_path(Some(path.clone()));
+    let mut seen = Vec::new();
+    tr.run(&mut env(), 32, &mut |p| {
+        if let Progress::Eval { point, best } = p {
+            seen.push((point.episode, best));
+        }
+        Ok(())
+    }, None)
+    .unwrap();
+    // Every 3 episodes and at the end of the run, reported and kept.
+    let at: Vec<u32> = tr.evals().iter().map(|e| e.episode).collect();
+    assert_eq!(at, vec![5, 10, 15, 20, 25, 30, 32]);
+    assert_eq!(seen.iter().map(|s| s.0).collect::<Vec<_>>(), at);
+    // The kept network is the first of the fewest-step goals.
+    let goals: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.outcome == Outcome::Goal).collect();
+    assert!(!goals.is_empty(), "the greedy policy never reached the goal: {:?}", tr.evals());
+    assert!(tr.evals().iter().all(|e| e.runs == 2 && (e.outcome == Outcome::Goal) == (e.goals == 2)));
+    let min = goals.iter().map(|e| e.steps).fold(f64::INFINITY, f64::min);
+    let first = (*goals.iter().find(|e| e.steps == min).unwrap()).clone();
+    assert_eq!((first.episode, first.steps), (5, 1.0));
+    assert_ne!(tr.agent().online().params(), &tr.best.as_ref().unwrap().1[..], "learning went on after the kept network");
+    assert_eq!(tr.best(), Some(&first));
+    assert_eq!(seen.iter().filter(|s| s.1).last().unwrap().0, first.episode);
+    // Driving the kept network again (the environment is deterministic)
+    // gives the same run; the agent itself is untouched.
+    let before = tr.agent().online().params().to_vec();
+    let again = tr.evaluate_best(&mut env()).unwrap();
+    assert_eq!((again.outcome, f64::from(again.steps)), (first.outcome, first.steps));
+    assert_eq!(tr.agent().online().params(), &before[..]);
+    // The model file holds the kept network.
+    let model = dir.join("model.safetensors");
+    assert!(tr.save_best_model(&model).unwrap());
+    let (net, _) = crate::rl::checkpoint::load_network(&model).unwrap();
+    assert_eq!(net.params(), &tr.best.as_ref().unwrap().1[..]);
+    // A resumed trainer has the same greedy runs and best network, and
+    // makes no greedy run twice.
+    let mut back = Trainer::resume(&path).unwrap();
+    assert_eq!(back.evals(), tr.evals());
+    assert_eq!(back.best, tr.best);
+    back.run(&mut env(), 32, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(back.evals().len(), 7);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_same_state_gives_the_same_file_bytes() {
+    let dir = temp_dir("bytes");
+    let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+    tr.run(&mut small_env(), 3, &mut |_| Ok(()), None).unwrap();
+    // safetensors takes the metadata as a HashMap, whose order differs
+    // between maps; five writes would almost surely differ without the
+    // sorted header.
+    let (ck0, m0) = (dir.join("c0.safetensors"), dir.join("m0.safetensors"));
+    tr.save_checkpoint(&ck0).unwrap();
+    tr.save_model(&m0).unwrap();
+    for k in 1..5 {
+        let (ck, m) = (dir.join(format!("c{k}.safetensors")), dir.join(format!("m{k}.safetensors")));
+        tr.save_checkpoint(&ck).unwrap();
+        tr.save_model(&m).unwrap();
+        assert_eq!(std::fs::read(&ck).unwrap(), std::fs::read(&ck0).unwrap());
+        assert_eq!(std::fs::read(&m).unwrap(), std::fs::read(&m0).unwrap());
+    }
+    // Still a valid safetensors file, data aligned to 8 bytes, keys sorted.
+    let bytes = std::fs::read(&ck0).unwrap();
+    let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    assert_eq!(n % 8, 0);
+    let header = std::str::from_utf8(&bytes[8..8 + n]).unwrap();
+    let (c, f, s) = (header.find("\"config\"").unwrap(), header.find("\"format\"").unwrap(), header.find("\"state\"").unwrap());
+    assert!(c < f && f < s, "metadata keys not sorted: {}", &header[..80]);
+    assert!(header.find("\"adam.exp_avg.fc1.bias\"").unwrap() < header.find("\"online.fc1.bias\"").unwrap());
+    let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+    assert!(st.names().contains(&"replay.states"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Overwrites every value of tensor `name` in the safetensors file at
+/// `path` with NaN.
+fn poison(path: &Path, name: &str) {
+    let mut bytes = std::fs::read(path).unwrap();
+    let (start, len) = {
+        let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+        let data = st.tensor(name).unwrap().data();
+        (data.as_ptr() as usize - bytes.as_ptr() as usize, data.len())
+    };
+    for c in bytes[start..start + len].chunks_exact_mut(4) {
+        c.copy_from_slice(&f32::NAN.to_le_bytes());
+    }
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn non_finite_checkpoints_and_models_are_refused_by_name() {
+    let dir = temp_dir("nan");
+    let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+    tr.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
+    for tensor in ["online.fc1.weight", "target.advantage.bias", "adam.exp_avg_sq.fc2.weight", "replay.rewards", "replay.states"] {
+        let ck = dir.join("ck.safetensors");
+        tr.save_checkpoint(&ck).unwrap();
+        poison(&ck, tensor);
+        // Before: an index-out-of-bounds panic in the first train step.
+        let e = Trainer::resume(&ck).err().expect("a NaN checkpoint must not load").to_string();
+        assert!(e.contains("ck.safetensors") && e.contains(tensor) && e.contains("non-finite"), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+    let m = dir.join("model.safetensors");
+    tr.save_model(&m).unwrap();
+    poison(&m, "online.fc2.weight");
+    let e = crate::rl::Policy::load(&m).err().expect("a NaN model must not load").to_string();
+    assert!(e.contains("model.safetensors") && e.contains("online.fc2.weight") && e.contains("non-finite"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn model_file_loads_as_policy() {
+    let dir = temp_dir("model");
+    let mut tr = Trainer::new(small_cfg(Algorithm::ProDueling), small_task()).unwrap();
+    tr.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
+    let path = dir.join("model.safetensors");
+    tr.save_model(&path).unwrap();
+    let mut policy = crate::rl::Policy::load(&path).unwrap();
+    let mut env = small_env();
+    let obs = env.reset(small_task().start, small_task().goal).unwrap();
+    let d = policy.decide(&obs, small_task().goal).unwrap();
+    let mut logic = TaskLogic::new(tr.config()).unwrap();
+    let mut s = vec![0.0; 14];
+    logic.observe(&obs, small_task().goal, &mut s).unwrap();
+    assert_eq!(d.action, tr.agent_mut().greedy(&s).unwrap());
+    assert_eq!((d.linear, d.angular), tr.config().actions.command(d.action).unwrap());
+    assert_eq!(d.done, None);
+    // The tensor names a PyTorch user sees.
+    let bytes = std::fs::read(&path).unwrap();
+    let st = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+    let mut names = st.names();
+    names.sort();
+    assert_eq!(
+        names,
+        vec![
+            "online.advantage.bias",
+            "online.advantage.weight",
+            "online.fc1.bias",
+            "online.fc1.weight",
+            "online.fc2.bias",
+            "online.fc2.weight",
+            "online.value.bias",
+            "online.value.weight"
+        ]
+    );
+    // A policy can also be read from a checkpoint.
+    let ck = dir.join("ck.safetensors");
+    tr.save_checkpoint(&ck).unwrap();
+    let mut p2 = crate::rl::Policy::load(&ck).unwrap();
+    assert_eq!(p2.decide(&obs, small_task().goal).unwrap().action, d.action);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_checkpoints_are_named_errors() {
+    let dir = temp_dir("badck");
+    let missing = dir.join("nope.safetensors");
+    assert!(matches!(Trainer::resume(&missing), Err(RlError::Io { .. })));
+    let junk = dir.join("junk.safetensors");
+    std::fs::write(&junk, b"not a safetensors file at all").unwrap();
+    assert!(matches!(Trainer::resume(&junk), Err(RlError::Checkpoint { .. })));
+    // A model file is not a checkpoint.
+    let tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+    let model = dir.join("model.safetensors");
+    tr.save_model(&model).unwrap();
+    match Trainer::resume(&model) {
+        Err(RlError::Checkpoint { path, reason }) => {
+            assert_eq!(path, model);
+            assert!(reason.contains("format"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn episodes_end_and_timeouts_bootstrap() {
+    // Collision: drive straight into the wall of a small arena.
+    let mut c = small_cfg(Algorithm::ProDueling);
+    c.agent.exploration.start = 0.0;
+    c.agent.exploration.end = 0.0;
+    let task = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [-0.9, 0.0], max_steps: 60 };
+    let mut tr = Trainer::new(c.clone(), task).unwrap();
+    let mut env = KinematicEnv::new(1.0, vec![]);
+    let rec = tr.run_episode(&mut env).unwrap();
+    assert_ne!(rec.outcome, Outcome::Goal);
+    let store = tr.agent().replay().store();
+    let last = store.len() - 1;
+    match rec.outcome {
+        Outcome::Collision => assert_eq!(store.terminals[last], 1),
+        Outcome::Timeout => {
+            assert_eq!(rec.steps, 60);
+            // Truncation: stored as non-terminal so the target bootstraps.
+            assert_eq!(store.terminals[last], 0);
+        }
+        Outcome::Goal => unreachable!(),
+    }
+    // Goal: start inside the goal radius of a goal straight ahead.
+    let near = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [0.22, 0.0], max_steps: 60 };
+    let mut tr = Trainer::new(c.clone(), near).unwrap();
+    let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
+    assert_eq!((rec.outcome, rec.steps), (Outcome::Goal, 1));
+    // The record is in paper units (C + r_goal), the replay in learning units.
+    assert_eq!(rec.total_reward, 201.0);
+    let store = tr.agent().replay().store();
+    assert_eq!(store.terminals[0], 1);
+    assert_eq!(store.rewards[0], (201.0 * 0.005) as f32);
+    // Timeout: a 3-step limit in an open arena.
+    let short = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [1.0, 1.0], max_steps: 3 };
+    let mut tr = Trainer::new(c, short).unwrap();
+    let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
+    assert_eq!((rec.outcome, rec.steps), (Outcome::Timeout, 3));
+    assert_eq!(tr.agent().replay().store().terminals[..3], [0, 0, 0]);
+    // Chords of arcs of 0.03 m: slightly shorter than 0.09 m when turning.
+    assert!(rec.path_length_m > 0.089 && rec.path_length_m <= 0.09 + 1e-9, "{}", rec.path_length_m);
+}
+
+#[test]
+fn stop_flag_drops_partial_episode() {
+    let stop = AtomicBool::new(false);
+    let mut tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+    let mut n = 0;
+    let s = tr
+        .run(&mut small_env(), 10, &mut |_| {
+            n += 1;
+            if n == 2 {
+                stop.store(true, Ordering::Relaxed);
+            }
+            Ok(())
+        }, Some(&stop))
+        .unwrap();
+    assert_eq!(s, RunEnd { episodes_run: 2, stopped: true });
+    assert_eq!(tr.episodes_done(), 2);
+    assert_eq!(tr.agent().counters().episodes, 2);
+    // A failing callback stops the run with its error.
+    let mut tr = Trainer::new(small_cfg(Algorithm::Dqn), small_task()).unwrap();
+    let r = tr.run(&mut small_env(), 3, &mut |p| match p {
+        Progress::Episode(rec) => Err(RlError::Callback { episode: rec.episode, message: "disk full".into() }),
+        Progress::Eval { .. } => Ok(()),
+    }, None);
+    assert!(matches!(r, Err(RlError::Callback { episode: 0, .. })));
+}
