@@ -83,3 +83,5 @@ trainer:
   eval_runs: 3                 # greedy runs per evaluation (each with other laser noise); all must reach the goal
   keep_within: 0.0             # a later evaluation whose mean steps are below (1 + this) x the fewest so far
                                # replaces the kept network (0: only fewer steps do; 0.05 measured, README)
+  start_yaw_spread: 0.0        # training episodes start at the task's yaw + uniform [-this, this] rad (0: the
+                               # paper's fixed start; evaluations always start there; not in the paper, README)

@@ -457,6 +457,18 @@ impl Agent {
             Some(RestartPoint { episodes: self.counters.episodes, env_steps: self.counters.env_steps });
     }
 
+    /// A draw uniform in `[-half_width, half_width]` from the agent's RNG
+    /// (checkpointed with it), for the trainer's randomized starts; 0
+    /// without a draw when `half_width` is 0, so that the RNG's stream is
+    /// untouched.
+    pub fn draw_symmetric(&mut self, half_width: f64) -> f64 {
+        if half_width > 0.0 {
+            self.rng.gen_range(-half_width..=half_width)
+        } else {
+            0.0
+        }
+    }
+
     /// Current importance-sampling exponent (prioritized replay).
     pub fn beta(&self) -> f64 {
         self.cfg.replay.beta(self.counters.learn_steps)

@@ -112,6 +112,13 @@ pub struct TrainerConfig {
     /// `final+keep_within0.05` row), it kept networks that reached the goal
     /// about as often and drove longer, so the default stays 0.
     pub keep_within: f64,
+    /// Training episodes start with the task's yaw plus a draw, uniform in
+    /// `[-start_yaw_spread, start_yaw_spread]` radians, from the agent's
+    /// seeded RNG (default `0`: the task's yaw, no draw, the paper's fixed
+    /// start). Greedy evaluations always start at the task's pose. Not in the
+    /// paper: exploring starts against the heading-reward trap (README,
+    /// "What the trap is"), measured as the `start_yaw` rows.
+    pub start_yaw_spread: f64,
 }
 
 impl Default for TrainerConfig {
@@ -122,6 +129,7 @@ impl Default for TrainerConfig {
             eval_every: 10,
             eval_runs: 3,
             keep_within: 0.0,
+            start_yaw_spread: 0.0,
         }
     }
 }
@@ -137,6 +145,13 @@ impl TrainerConfig {
         }
         if !(self.keep_within.is_finite() && self.keep_within >= 0.0) {
             return Err(RlError::config("trainer.keep_within", self.keep_within, "must be a number >= 0"));
+        }
+        if !(self.start_yaw_spread.is_finite() && (0.0..=std::f64::consts::PI).contains(&self.start_yaw_spread)) {
+            return Err(RlError::config(
+                "trainer.start_yaw_spread",
+                self.start_yaw_spread,
+                "must be a number of radians in [0, pi]",
+            ));
         }
         if self.checkpoint_every == 0 {
             return Err(RlError::config(

@@ -10,6 +10,7 @@ use super::outcome::Outcome;
 use super::record::{episodes_since_goal, fewest_goal_steps, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 use super::checkpoint::{Restored, Saved};
 use super::reward::Shaping;
+use super::state::wrap_angle;
 use super::task::{Task, TaskLogic};
 use super::RlError;
 use super::network::QNetwork;
@@ -342,7 +343,12 @@ impl Trainer {
         // not joined to this one's n-step returns.
         self.agent.abandon_episode();
         let epsilon = self.agent.epsilon();
-        let obs = env.reset(self.task.start, goal)?;
+        let mut start = self.task.start;
+        let spread = self.cfg.trainer.start_yaw_spread;
+        if spread > 0.0 {
+            start.yaw = wrap_angle(start.yaw + self.agent.draw_symmetric(spread));
+        }
+        let obs = env.reset(start, goal)?;
         self.logic.observe(&obs, goal, &mut self.state)?;
         let mut pose = obs.pose;
         let mut phi = self.potential(&pose)?;

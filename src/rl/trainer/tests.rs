@@ -457,3 +457,67 @@ fn stop_flag_drops_partial_episode() {
     }, None);
     assert!(matches!(r, Err(RlError::Callback { episode: 0, .. })));
 }
+
+/// An environment that remembers where each reset put the robot.
+struct RecordingStarts {
+    inner: KinematicEnv,
+    starts: Vec<Pose2>,
+}
+
+impl RobotEnv for RecordingStarts {
+    fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<crate::rl::Observation, crate::rl::EnvError> {
+        self.starts.push(start);
+        self.inner.reset(start, goal)
+    }
+    fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), crate::rl::EnvError> {
+        self.inner.start_step(linear, angular)
+    }
+    fn finish_step(&mut self) -> Result<crate::rl::Observation, crate::rl::EnvError> {
+        self.inner.finish_step()
+    }
+}
+
+#[test]
+fn training_episodes_start_at_random_headings_and_evaluations_at_the_tasks() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.trainer.start_yaw_spread = 1.0;
+    cfg.trainer.eval_every = 0; // only training episodes reset below
+    let task = small_task();
+    let mut env = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut t = Trainer::new(cfg.clone(), task).unwrap();
+    t.run(&mut env, 8, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(env.starts.len(), 8);
+    for s in &env.starts {
+        assert_eq!((s.x, s.y), (task.start.x, task.start.y), "only the heading is drawn");
+        assert!((s.yaw - task.start.yaw).abs() <= 1.0, "yaw {} outside 0.3 +- 1", s.yaw);
+    }
+    let mut yaws: Vec<u64> = env.starts.iter().map(|s| s.yaw.to_bits()).collect();
+    yaws.dedup();
+    assert_eq!(yaws.len(), 8, "every episode draws its own heading: {:?}", env.starts);
+    // The same seed draws the same headings.
+    let mut again = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    Trainer::new(cfg.clone(), task).unwrap().run(&mut again, 8, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(again.starts, env.starts);
+    // A greedy evaluation starts where the task says.
+    env.starts.clear();
+    t.evaluate(&mut env).unwrap();
+    assert_eq!(env.starts, vec![task.start]);
+    // A resumed run draws the headings the uninterrupted one drew.
+    let dir = temp_dir("start_yaw");
+    let ck = dir.join("checkpoint");
+    let mut first = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut r = Trainer::new(cfg.clone(), task).unwrap();
+    r.run(&mut first, 5, &mut |_| Ok(()), None).unwrap();
+    r.save_checkpoint(&ck).unwrap();
+    let mut r = Trainer::resume(&ck).unwrap();
+    r.run(&mut first, 8, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(first.starts, again.starts);
+    let _ = std::fs::remove_dir_all(&dir);
+    // Spread 0 draws nothing: every episode starts at the task's pose.
+    cfg.trainer.start_yaw_spread = 0.0;
+    let mut zero = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    Trainer::new(cfg.clone(), task).unwrap().run(&mut zero, 4, &mut |_| Ok(()), None).unwrap();
+    assert!(zero.starts.iter().all(|s| *s == task.start));
+    cfg.trainer.start_yaw_spread = 4.0;
+    assert!(Trainer::new(cfg, task).unwrap_err().to_string().contains("trainer.start_yaw_spread"));
+}
