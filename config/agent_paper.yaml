@@ -51,6 +51,8 @@ agent:
     restart_after: null        # training episodes in a row without a goal after which epsilon starts
     restart_epsilon: 0.5       #   again from restart_epsilon (null: never; not in the paper; README,
                                #   "What the trap is")
+    hold_max: null             # an exploratory action is held for n steps, P(n) ~ n^-hold_exponent on
+    hold_exponent: 2.0         #   1..hold_max (Dabney et al. 2021; null: one step; not in the paper, README)
 
 state:
   sectors: 12                  # 12 sector minima ...
@@ -85,3 +87,5 @@ trainer:
                                # replaces the kept network (0: only fewer steps do; 0.05 measured, README)
   start_yaw_spread: 0.0        # training episodes start at the task's yaw + uniform [-this, this] rad (0: the
                                # paper's fixed start; evaluations always start there; not in the paper, README)
+  start_yaw_until_goals: null  # draw start headings only until this many training episodes reached the goal
+                               # (null: the whole run)

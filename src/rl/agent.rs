@@ -368,6 +368,10 @@ pub struct Agent {
     nstep: Option<NStepQueue>,
     pub(crate) rng: ChaCha8Rng,
     pub(crate) counters: Counters,
+    /// An exploratory action being held (`exploration.hold_max`) and the
+    /// steps it has left; cleared at every episode's end, so never part of
+    /// a checkpoint.
+    held: Option<(usize, u32)>,
 }
 
 impl Agent {
@@ -406,6 +410,7 @@ impl Agent {
             nstep: (cfg.n_step > 1).then(|| NStepQueue::new(cfg.n_step, shape.input)),
             rng,
             counters: Counters::default(),
+            held: None,
             cfg,
         })
     }
@@ -508,9 +513,18 @@ impl Agent {
     /// An epsilon-greedy action at the current epsilon.
     pub fn act(&mut self, state: &[f32]) -> Result<usize, RlError> {
         self.check_state(state)?;
+        if let Some((a, left)) = self.held {
+            self.held = (left > 1).then(|| (a, left - 1));
+            return Ok(a);
+        }
         let eps = self.epsilon();
         if self.rng.gen::<f64>() < eps {
-            Ok(self.rng.gen_range(0..self.shape().actions))
+            let a = self.rng.gen_range(0..self.shape().actions);
+            if self.cfg.exploration.hold_max.is_some() {
+                let n = self.cfg.exploration.hold_steps(self.rng.gen::<f64>());
+                self.held = (n > 1).then(|| (a, n - 1));
+            }
+            Ok(a)
         } else {
             self.greedy(state)
         }
@@ -626,6 +640,7 @@ impl Agent {
             q.flush(&mut self.replay, self.cfg.gamma, false)?;
         }
         self.counters.episodes += 1;
+        self.held = None;
         Ok(())
     }
 
@@ -635,6 +650,7 @@ impl Agent {
         if let Some(q) = self.nstep.as_mut() {
             q.clear();
         }
+        self.held = None;
     }
 }
 
@@ -677,6 +693,34 @@ mod tests {
         }
         assert_eq!(Algorithm::Dqn.default_reward(), RewardKind::Sparse);
         assert_eq!(Algorithm::ProDueling.default_reward(), RewardKind::Paper);
+    }
+
+    #[test]
+    fn exploratory_actions_are_held_and_an_episode_end_lets_go() {
+        use crate::rl::schedule::EpsilonSchedule;
+        let explore_always = EpsilonSchedule { start: 1.0, end: 1.0, decay: 1.0, ..Default::default() };
+        let runs_of = |hold_max: Option<u32>| {
+            let cfg = AgentConfig { exploration: EpsilonSchedule { hold_max, ..explore_always.clone() }, ..small(Algorithm::ProDueling) };
+            let mut a = Agent::new(cfg, 3, 5).unwrap();
+            let acts: Vec<usize> = (0..2000).map(|_| a.act(&[0.0; 3]).unwrap()).collect();
+            // Runs of equal actions; with 5 actions, plain epsilon-greedy repeats one
+            // a fifth of the time.
+            let repeats = acts.windows(2).filter(|w| w[0] == w[1]).count() as f64 / 1999.0;
+            (a, repeats)
+        };
+        let (_, plain) = runs_of(None);
+        assert!((plain - 0.2).abs() < 0.04, "plain epsilon-greedy repeats {plain}");
+        let (mut held, repeats) = runs_of(Some(50));
+        // Mean hold 2.77 steps: about 64 % of the steps continue a hold, plus the
+        // fifth of the rest that repeat by chance.
+        assert!(repeats > 0.6, "held exploration repeats {repeats}");
+        // An episode's end ends the hold: the next action is a fresh draw.
+        held.held = Some((4, 10));
+        held.end_episode().unwrap();
+        assert_eq!(held.held, None);
+        held.held = Some((4, 10));
+        held.abandon_episode();
+        assert_eq!(held.held, None);
     }
 
     #[test]

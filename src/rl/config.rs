@@ -119,6 +119,11 @@ pub struct TrainerConfig {
     /// paper: exploring starts against the heading-reward trap (README,
     /// "What the trap is"), measured as the `start_yaw` rows.
     pub start_yaw_spread: f64,
+    /// Draw start headings ([`Self::start_yaw_spread`]) only until this many
+    /// training episodes have reached the goal (default `null`: for the
+    /// whole run). Exploring starts against the trap, which only holds
+    /// before the first goal, without making the rest of the run harder.
+    pub start_yaw_until_goals: Option<u32>,
 }
 
 impl Default for TrainerConfig {
@@ -130,6 +135,7 @@ impl Default for TrainerConfig {
             eval_runs: 3,
             keep_within: 0.0,
             start_yaw_spread: 0.0,
+            start_yaw_until_goals: None,
         }
     }
 }

@@ -55,6 +55,15 @@ pub struct EpsilonSchedule {
     pub restart_after: Option<u32>,
     /// Epsilon a restart starts from (default `0.5`).
     pub restart_epsilon: f64,
+    /// Temporally extended exploration (Dabney, Ostrovski and Barreto 2021,
+    /// "Temporally-extended epsilon-greedy exploration"): an exploratory
+    /// action is held for `n` steps, `n` drawn from a zeta distribution
+    /// truncated to `1..=hold_max` (default `null`: every exploratory action
+    /// lasts one step, plain epsilon-greedy). Not in the paper.
+    pub hold_max: Option<u32>,
+    /// Exponent `mu` of the hold's zeta distribution, `P(n) ~ n^-mu`
+    /// (default `2.0`, Dabney et al.'s choice).
+    pub hold_exponent: f64,
 }
 
 impl Default for EpsilonSchedule {
@@ -68,6 +77,8 @@ impl Default for EpsilonSchedule {
             duration: 150,
             restart_after: None,
             restart_epsilon: 0.5,
+            hold_max: None,
+            hold_exponent: 2.0,
         }
     }
 }
@@ -84,6 +95,23 @@ impl EpsilonSchedule {
     /// restart the schedule (every [`Self::restart_after`]th).
     pub fn restarts_after(&self, since_goal: u32) -> bool {
         self.restart_after.is_some_and(|k| since_goal > 0 && since_goal % k == 0)
+    }
+
+    /// How long an exploratory action is held for a uniform draw `u` in
+    /// `[0, 1)`: 1 without [`Self::hold_max`], else the smallest `n` whose
+    /// cumulative zeta weight reaches `u`.
+    pub fn hold_steps(&self, u: f64) -> u32 {
+        let Some(max) = self.hold_max else { return 1 };
+        let weight = |n: u32| (n as f64).powf(-self.hold_exponent);
+        let total: f64 = (1..=max).map(weight).sum();
+        let mut acc = 0.0;
+        for n in 1..=max {
+            acc += weight(n);
+            if u * total < acc {
+                return n;
+            }
+        }
+        max
     }
 
     /// Epsilon after `episodes` finished episodes and `steps` environment steps.
@@ -129,6 +157,12 @@ impl EpsilonSchedule {
         if !(0.0..=1.0).contains(&self.restart_epsilon) {
             return Err(RlError::config("exploration.restart_epsilon", self.restart_epsilon, "must be in [0, 1]"));
         }
+        if self.hold_max == Some(0) {
+            return Err(RlError::config("exploration.hold_max", 0, "must be > 0 (null: one step)"));
+        }
+        if !(self.hold_exponent.is_finite() && self.hold_exponent > 0.0) {
+            return Err(RlError::config("exploration.hold_exponent", self.hold_exponent, "must be a number > 0"));
+        }
         Ok(())
     }
 }
@@ -157,6 +191,22 @@ mod tests {
         assert!(!EpsilonSchedule::default().restarts_after(100), "no restart unless asked for");
         assert!(EpsilonSchedule { restart_after: Some(0), ..Default::default() }.validate().is_err());
         assert!(EpsilonSchedule { restart_epsilon: 1.5, ..Default::default() }.validate().is_err());
+    }
+
+    #[test]
+    fn holds_follow_a_truncated_zeta_distribution() {
+        assert_eq!(EpsilonSchedule::default().hold_steps(0.99), 1, "no hold unless asked for");
+        let s = EpsilonSchedule { hold_max: Some(50), ..Default::default() };
+        let n = 100_000;
+        let draws: Vec<u32> = (0..n).map(|i| s.hold_steps((i as f64 + 0.5) / n as f64)).collect();
+        assert!(draws.iter().all(|&d| (1..=50).contains(&d)));
+        // P(1) = 1 / H(50, 2) = 0.6145, P(2) = P(1) / 4.
+        let share = |k: u32| draws.iter().filter(|&&d| d == k).count() as f64 / n as f64;
+        assert!((share(1) - 0.6145).abs() < 1e-3, "{}", share(1));
+        assert!((share(2) - 0.6145 / 4.0).abs() < 1e-3, "{}", share(2));
+        assert_eq!(s.hold_steps(0.999_999), 50);
+        assert!(EpsilonSchedule { hold_max: Some(0), ..Default::default() }.validate().is_err());
+        assert!(EpsilonSchedule { hold_exponent: f64::NAN, ..Default::default() }.validate().is_err());
     }
 
     #[test]

@@ -345,7 +345,8 @@ impl Trainer {
         let epsilon = self.agent.epsilon();
         let mut start = self.task.start;
         let spread = self.cfg.trainer.start_yaw_spread;
-        if spread > 0.0 {
+        let goals_so_far = || self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
+        if spread > 0.0 && self.cfg.trainer.start_yaw_until_goals.map_or(true, |n| goals_so_far() < n as usize) {
             start.yaw = wrap_angle(start.yaw + self.agent.draw_symmetric(spread));
         }
         let obs = env.reset(start, goal)?;

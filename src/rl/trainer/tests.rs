@@ -518,6 +518,18 @@ fn training_episodes_start_at_random_headings_and_evaluations_at_the_tasks() {
     let mut zero = RecordingStarts { inner: small_env(), starts: Vec::new() };
     Trainer::new(cfg.clone(), task).unwrap().run(&mut zero, 4, &mut |_| Ok(()), None).unwrap();
     assert!(zero.starts.iter().all(|s| *s == task.start));
+    // With start_yaw_until_goals, only until that many episodes reached the goal.
+    cfg.trainer.start_yaw_spread = 1.0;
+    cfg.trainer.start_yaw_until_goals = Some(1);
+    let mut gated = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut g = Trainer::new(cfg.clone(), task).unwrap();
+    g.run(&mut gated, 3, &mut |_| Ok(()), None).unwrap();
+    assert!(g.records().iter().all(|r| r.outcome != Outcome::Goal), "the small task takes longer to learn");
+    assert!(gated.starts.iter().all(|s| s.yaw != task.start.yaw), "no goal yet: drawn headings");
+    g.records[1].outcome = Outcome::Goal; // as if episode 1 had reached the goal
+    gated.starts.clear();
+    g.run(&mut gated, 6, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(gated.starts, vec![task.start; 3], "after the first goal every episode starts at the task's pose");
     cfg.trainer.start_yaw_spread = 4.0;
     assert!(Trainer::new(cfg, task).unwrap_err().to_string().contains("trainer.start_yaw_spread"));
 }
