@@ -56,6 +56,8 @@ agent:
                                #   "What the trap is")
     hold_max: null             # an exploratory action is held for n steps, P(n) ~ n^-hold_exponent on
     hold_exponent: 2.0         #   1..hold_max (Dabney et al. 2021; null: one step; not in the paper, README)
+    hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays
+                               #   the share of exploratory steps (false: Dabney et al.'s epsilon per start)
 
 state:
   sectors: 12                  # 12 sector minima ...

@@ -517,7 +517,7 @@ impl Agent {
             self.held = (left > 1).then(|| (a, left - 1));
             return Ok(a);
         }
-        let eps = self.epsilon();
+        let eps = self.cfg.exploration.start_probability(self.epsilon());
         if self.rng.gen::<f64>() < eps {
             let a = self.rng.gen_range(0..self.shape().actions);
             if self.cfg.exploration.hold_max.is_some() {

@@ -64,6 +64,12 @@ pub struct EpsilonSchedule {
     /// Exponent `mu` of the hold's zeta distribution, `P(n) ~ n^-mu`
     /// (default `2.0`, Dabney et al.'s choice).
     pub hold_exponent: f64,
+    /// Start a hold with probability `epsilon / E[n]` instead of `epsilon`,
+    /// so that the share of exploratory steps stays `epsilon` and only their
+    /// order changes (default `false`: Dabney et al.'s rule, under which
+    /// holds multiply the share by the mean hold, 2.8 steps for
+    /// `hold_max: 50`).
+    pub hold_keeps_share: bool,
 }
 
 impl Default for EpsilonSchedule {
@@ -79,6 +85,7 @@ impl Default for EpsilonSchedule {
             restart_epsilon: 0.5,
             hold_max: None,
             hold_exponent: 2.0,
+            hold_keeps_share: false,
         }
     }
 }
@@ -112,6 +119,26 @@ impl EpsilonSchedule {
             }
         }
         max
+    }
+
+    /// Mean of [`Self::hold_steps`] (1 without holds).
+    pub fn mean_hold(&self) -> f64 {
+        let Some(max) = self.hold_max else { return 1.0 };
+        let weight = |n: u32| (n as f64).powf(-self.hold_exponent);
+        let total: f64 = (1..=max).map(weight).sum();
+        (1..=max).map(|n| n as f64 * weight(n)).sum::<f64>() / total
+    }
+
+    /// Probability that a step not inside a hold starts an exploratory
+    /// action, at exploration rate `epsilon`.
+    pub fn start_probability(&self, epsilon: f64) -> f64 {
+        if self.hold_keeps_share && self.hold_max.is_some() {
+            // Share of exploratory steps p m / (1 - p + p m) = epsilon.
+            let m = self.mean_hold();
+            epsilon / (m - epsilon * (m - 1.0))
+        } else {
+            epsilon
+        }
     }
 
     /// Epsilon after `episodes` finished episodes and `steps` environment steps.
@@ -205,6 +232,14 @@ mod tests {
         assert!((share(1) - 0.6145).abs() < 1e-3, "{}", share(1));
         assert!((share(2) - 0.6145 / 4.0).abs() < 1e-3, "{}", share(2));
         assert_eq!(s.hold_steps(0.999_999), 50);
+        let mean = draws.iter().map(|&d| d as f64).sum::<f64>() / n as f64;
+        assert!((s.mean_hold() - 2.7687).abs() < 1e-3 && (mean - s.mean_hold()).abs() < 0.01, "{} {mean}", s.mean_hold());
+        assert_eq!(s.start_probability(0.05), 0.05, "Dabney et al.'s rule: holds add exploratory steps");
+        let kept = EpsilonSchedule { hold_keeps_share: true, ..s.clone() };
+        let p = kept.start_probability(0.05);
+        let m = kept.mean_hold();
+        assert!((p * m / (1.0 - p + p * m) - 0.05).abs() < 1e-12, "share of exploratory steps with p = {p}");
+        assert_eq!(kept.start_probability(1.0), 1.0);
         assert!(EpsilonSchedule { hold_max: Some(0), ..Default::default() }.validate().is_err());
         assert!(EpsilonSchedule { hold_exponent: f64::NAN, ..Default::default() }.validate().is_err());
     }
