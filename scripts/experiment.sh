@@ -9,6 +9,8 @@
 #   bash scripts/experiment.sh [--out DIR] [--seeds "1 2 3 4 5 6 7 8 9 10" (the default)] [--worlds "discrete u_shape mixed1 mixed2"]
 #                              [--algorithms "pro_dueling dqn"] [--jobs N] [--ros] [--episodes N] [--config FILE]
 #                              [--reward paper|sparse (default: each algorithm's own, as in the paper)]
+#                              [--sim-seed-offset K (the simulator's seed, i.e. the laser noise, is S + K
+#                               instead of S; another noise draw for the same learner seeds; not with --ros)]
 #
 # Output: DIR/WORLD/ALGORITHM_seedS/ (run directories), DIR/WORLD/compare/
 # (figures + table.md per world), DIR/results.md (all worlds). Runs that
@@ -25,6 +27,7 @@ ros=false
 episodes=""
 config=""
 reward=""
+sim_offset=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -35,11 +38,16 @@ while [ $# -gt 0 ]; do
     --episodes) episodes="$2"; shift 2 ;;
     --config) config="$(realpath "$2")"; shift 2 ;;
     --reward) reward="$2"; shift 2 ;;
+    --sim-seed-offset) sim_offset="$2"; shift 2 ;;
     --ros) ros=true; shift ;;
-    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
     *) echo "experiment.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
+if [ -n "$sim_offset" ]; then
+  [[ "$sim_offset" =~ ^[0-9]+$ ]] || { echo "experiment.sh: --sim-seed-offset '$sim_offset' is not a whole number >= 0" >&2; exit 2; }
+  if $ros; then echo "experiment.sh: --sim-seed-offset is for pd_train_sim runs, not --ros (train.launch seeds both from seed:=)" >&2; exit 2; fi
+fi
 profile="${PRO_DUELING_PROFILE:-release}"
 bin="$here/target/$profile"
 for b in pd_train_sim pd_report; do
@@ -74,7 +82,8 @@ print("x:=%s y:=%s yaw:=%s" % tuple(t["start"][:3]))' "$here/config/tasks.yaml" 
     # No checkpoints: a half-finished run starts again (a resumed run would
     # draw other laser noise than an uninterrupted one), and they cost time.
     "$bin/pd_train_sim" train --out "$dir" --task "$w" --algorithm "$a" --seed "$s" --checkpoints false \
-      ${episodes:+--episodes $episodes} ${config:+--config $config} ${reward:+--reward $reward} > "$dir.log" 2>&1
+      ${episodes:+--episodes $episodes} ${config:+--config $config} ${reward:+--reward $reward} \
+      ${sim_offset:+--sim-seed $((s + sim_offset))} > "$dir.log" 2>&1
   fi
   [ -f "$dir/summary.json" ] || { echo "experiment: $w $a seed $s FAILED, see $dir.log" >&2; return 1; }
   # The run's own summary lines (the same for train_node and pd_train_sim).
@@ -84,7 +93,7 @@ print("x:=%s y:=%s yaw:=%s" % tuple(t["start"][:3]))' "$here/config/tasks.yaml" 
   echo "experiment: $w $a seed $s: ${last:0:160} ($((SECONDS - t0)) s)"
 }
 export -f run_one
-export out here bin ros episodes config reward
+export out here bin ros episodes config reward sim_offset
 
 if $ros; then jobs=1; fi
 t_start=$SECONDS
