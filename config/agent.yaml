@@ -58,6 +58,7 @@ agent:
     hold_exponent: 2.0         #   1..hold_max (Dabney et al. 2021; null: one step; not in the paper, README)
     hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays
                                #   the share of exploratory steps (false: Dabney et al.'s epsilon per start)
+    hold_until_goals: null     # hold only until this many training episodes reached the goal (null: always)
 
 state:
   sectors: 12                  # 12 sector minima ...

@@ -372,6 +372,8 @@ pub struct Agent {
     /// steps it has left; cleared at every episode's end, so never part of
     /// a checkpoint.
     held: Option<(usize, u32)>,
+    /// `false` turns holds off (the trainer's `exploration.hold_until_goals`).
+    holds_allowed: bool,
 }
 
 impl Agent {
@@ -411,6 +413,7 @@ impl Agent {
             rng,
             counters: Counters::default(),
             held: None,
+            holds_allowed: true,
             cfg,
         })
     }
@@ -460,6 +463,17 @@ impl Agent {
     pub fn restart_exploration(&mut self) {
         self.counters.exploration_restart =
             Some(RestartPoint { episodes: self.counters.episodes, env_steps: self.counters.env_steps });
+    }
+
+    /// Allows or forbids holding exploratory actions from the next one on
+    /// (`exploration.hold_max`; allowed unless said otherwise).
+    pub fn allow_holds(&mut self, allowed: bool) {
+        self.holds_allowed = allowed;
+    }
+
+    /// Whether exploratory actions may be held now ([`Self::allow_holds`]).
+    pub(crate) fn holds_allowed(&self) -> bool {
+        self.holds_allowed
     }
 
     /// A draw uniform in `[-half_width, half_width]` from the agent's RNG
@@ -517,10 +531,14 @@ impl Agent {
             self.held = (left > 1).then(|| (a, left - 1));
             return Ok(a);
         }
-        let eps = self.cfg.exploration.start_probability(self.epsilon());
+        let eps = if self.holds_allowed {
+            self.cfg.exploration.start_probability(self.epsilon())
+        } else {
+            self.epsilon()
+        };
         if self.rng.gen::<f64>() < eps {
             let a = self.rng.gen_range(0..self.shape().actions);
-            if self.cfg.exploration.hold_max.is_some() {
+            if self.holds_allowed && self.cfg.exploration.hold_max.is_some() {
                 let n = self.cfg.exploration.hold_steps(self.rng.gen::<f64>());
                 self.held = (n > 1).then(|| (a, n - 1));
             }

@@ -70,6 +70,10 @@ pub struct EpsilonSchedule {
     /// holds multiply the share by the mean hold, 2.8 steps for
     /// `hold_max: 50`).
     pub hold_keeps_share: bool,
+    /// Hold exploratory actions only until this many training episodes have
+    /// reached the goal, plain epsilon-greedy after (default `null`: for
+    /// the whole run). The trainer decides at each episode's start.
+    pub hold_until_goals: Option<u32>,
 }
 
 impl Default for EpsilonSchedule {
@@ -86,6 +90,7 @@ impl Default for EpsilonSchedule {
             hold_max: None,
             hold_exponent: 2.0,
             hold_keeps_share: false,
+            hold_until_goals: None,
         }
     }
 }

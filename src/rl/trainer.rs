@@ -345,8 +345,10 @@ impl Trainer {
         let epsilon = self.agent.epsilon();
         let mut start = self.task.start;
         let spread = self.cfg.trainer.start_yaw_spread;
-        let goals_so_far = || self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
-        if spread > 0.0 && self.cfg.trainer.start_yaw_until_goals.map_or(true, |n| goals_so_far() < n as usize) {
+        let goals_so_far = self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
+        let before = |limit: Option<u32>| limit.map_or(true, |n| goals_so_far < n as usize);
+        self.agent.allow_holds(before(self.cfg.agent.exploration.hold_until_goals));
+        if spread > 0.0 && before(self.cfg.trainer.start_yaw_until_goals) {
             start.yaw = wrap_angle(start.yaw + self.agent.draw_symmetric(spread));
         }
         let obs = env.reset(start, goal)?;

@@ -533,3 +533,24 @@ fn training_episodes_start_at_random_headings_and_evaluations_at_the_tasks() {
     cfg.trainer.start_yaw_spread = 4.0;
     assert!(Trainer::new(cfg, task).unwrap_err().to_string().contains("trainer.start_yaw_spread"));
 }
+
+#[test]
+fn holds_end_after_the_goals_asked_for() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.agent.exploration.hold_max = Some(50);
+    cfg.agent.exploration.hold_until_goals = Some(1);
+    let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
+    t.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
+    assert!(t.records().iter().all(|r| r.outcome != Outcome::Goal));
+    assert!(t.agent.holds_allowed(), "no goal yet: holds");
+    t.records[0].outcome = Outcome::Goal; // as if episode 0 had reached the goal
+    t.run(&mut small_env(), 3, &mut |_| Ok(()), None).unwrap();
+    assert!(!t.agent.holds_allowed(), "after the first goal: plain epsilon-greedy");
+    // Without a limit holds stay on.
+    cfg.agent.exploration.hold_until_goals = None;
+    let mut t = Trainer::new(cfg, small_task()).unwrap();
+    t.run(&mut small_env(), 1, &mut |_| Ok(()), None).unwrap();
+    t.records[0].outcome = Outcome::Goal;
+    t.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
+    assert!(t.agent.holds_allowed());
+}
