@@ -311,6 +311,36 @@ mod tests {
         assert_eq!(convergence_index(&t, d), Some(3));
     }
 
+    /// The trainer's `rl::has_converged` (which switches
+    /// `agent.after_convergence` on) and this module's definition agree.
+    #[test]
+    fn the_trainers_convergence_is_the_reports() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let record = |goal: bool| crate::rl::EpisodeRecord {
+            episode: 0,
+            steps: 1,
+            total_reward: 0.0,
+            outcome: if goal { crate::rl::Outcome::Goal } else { crate::rl::Outcome::Collision },
+            epsilon: 0.0,
+            mean_loss: None,
+            wall_time_s: 0.0,
+            env_steps_per_s: 0.0,
+            path_length_m: 0.0,
+            learn_steps: 0,
+        };
+        let mut both = [0, 0];
+        for _ in 0..400 {
+            let p = rng.gen_range(0.6..1.0);
+            let s: Vec<bool> = (0..rng.gen_range(0..60)).map(|_| rng.gen_bool(p)).collect();
+            let records: Vec<_> = s.iter().map(|&g| record(g)).collect();
+            let report = convergence_index(&s, ConvergenceOptions::default()).is_some();
+            assert_eq!(crate::rl::has_converged(&records), report, "{s:?}");
+            both[report as usize] += 1;
+        }
+        assert!(both[0] > 50 && both[1] > 50, "both answers tried: {both:?}");
+    }
+
     #[test]
     fn rolling_mean_by_hand() {
         let r = rolling_mean(&[1.0, 2.0, 3.0, 4.0, 10.0], 3);

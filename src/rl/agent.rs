@@ -144,6 +144,24 @@ pub struct AgentConfig {
     pub replay: ReplayConfig,
     /// Epsilon-greedy schedule.
     pub exploration: EpsilonSchedule,
+    /// Values that replace `n_step` and `target_update_every` once the
+    /// training run has converged (default `null`: none). Not in the paper;
+    /// README, "What we measured on the way".
+    pub after_convergence: Option<AfterConvergence>,
+}
+
+/// `agent.after_convergence`: what changes once a training run has
+/// converged, by the README's definition ([`has_converged`](super::has_converged):
+/// 18 goals in some 20 episodes in a row). The trainer switches at the
+/// start of the episode after that window; a key left out keeps the value
+/// above.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AfterConvergence {
+    /// `agent.n_step` from then on.
+    pub n_step: Option<usize>,
+    /// `agent.target_update_every` from then on.
+    pub target_update_every: Option<u64>,
 }
 
 impl Default for AgentConfig {
@@ -167,6 +185,7 @@ impl Default for AgentConfig {
             double_dqn: false,
             replay: ReplayConfig::default(),
             exploration: EpsilonSchedule::default(),
+            after_convergence: None,
         }
     }
 }
@@ -226,8 +245,23 @@ impl AgentConfig {
                 return Err(RlError::config("agent.optimizer.max_grad_norm", c, "must be > 0 or null"));
             }
         }
+        if let Some(a) = &self.after_convergence {
+            if a.n_step.is_some_and(|n| !(1..=MAX_N_STEP).contains(&n)) {
+                return Err(RlError::config("agent.after_convergence.n_step", a.n_step.unwrap_or(0), "must be in 1..=32 (MAX_N_STEP)"));
+            }
+            if a.target_update_every == Some(0) {
+                return Err(RlError::config("agent.after_convergence.target_update_every", 0, "must be > 0"));
+            }
+        }
         self.replay.validate()?;
         self.exploration.validate()
+    }
+
+    /// The largest n-step horizon a transition of this configuration can
+    /// have (`n_step`, or `after_convergence.n_step` if larger).
+    pub fn max_n_step(&self) -> usize {
+        let after = self.after_convergence.and_then(|a| a.n_step).unwrap_or(1);
+        self.n_step.max(after).max(1)
     }
 
     /// The network shape for states of length `input` and `actions` actions.
@@ -374,6 +408,8 @@ pub struct Agent {
     held: Option<(usize, u32)>,
     /// `false` turns holds off (the trainer's `exploration.hold_until_goals`).
     holds_allowed: bool,
+    /// Whether `agent.after_convergence` applies (set by the trainer).
+    converged: bool,
 }
 
 impl Agent {
@@ -414,6 +450,7 @@ impl Agent {
             counters: Counters::default(),
             held: None,
             holds_allowed: true,
+            converged: false,
             cfg,
         })
     }
@@ -471,7 +508,41 @@ impl Agent {
         self.holds_allowed = allowed;
     }
 
+    /// Switches `agent.after_convergence` on or off. Call it between
+    /// episodes: the n-step queue, empty then, is rebuilt for the new
+    /// horizon; an unfinished episode's steps would be dropped.
+    pub fn set_converged(&mut self, converged: bool) {
+        if converged == self.converged {
+            return;
+        }
+        self.converged = converged;
+        let n = self.n_step_now();
+        if self.nstep.as_ref().map_or(1, |q| q.n) != n {
+            let dim = self.shape().input;
+            self.nstep = (n > 1).then(|| NStepQueue::new(n, dim));
+        }
+    }
+
+    /// Whether `agent.after_convergence` applies now ([`Self::set_converged`]).
+    #[cfg(test)]
+    pub(crate) fn converged(&self) -> bool {
+        self.converged
+    }
+
+    /// The n-step horizon in force.
+    fn n_step_now(&self) -> usize {
+        let after = self.cfg.after_convergence.filter(|_| self.converged).and_then(|a| a.n_step);
+        after.unwrap_or(self.cfg.n_step)
+    }
+
+    /// The target period in force.
+    fn target_update_every_now(&self) -> u64 {
+        let after = self.cfg.after_convergence.filter(|_| self.converged).and_then(|a| a.target_update_every);
+        after.unwrap_or(self.cfg.target_update_every)
+    }
+
     /// Whether exploratory actions may be held now ([`Self::allow_holds`]).
+    #[cfg(test)]
     pub(crate) fn holds_allowed(&self) -> bool {
         self.holds_allowed
     }
@@ -640,7 +711,7 @@ impl Agent {
         }
         self.replay
             .update_priorities(&self.batch.indices, self.learner.td_abs())?;
-        if self.counters.learn_steps % self.cfg.target_update_every == 0 {
+        if self.counters.learn_steps % self.target_update_every_now() == 0 {
             if self.cfg.target_tau >= 1.0 {
                 self.learner.sync_target();
             } else {
@@ -673,301 +744,4 @@ impl Agent {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn algorithm_names_round_trip_and_match_serde() {
-        for a in Algorithm::ALL {
-            assert_eq!(a.as_str().parse::<Algorithm>(), Ok(a));
-            assert_eq!(serde_yaml_ng::from_str::<Algorithm>(a.as_str()).unwrap(), a);
-        }
-        let e = "ddqn".parse::<Algorithm>().unwrap_err();
-        assert_eq!(e, "'ddqn' is not one of pro_dueling, dqn, dueling, per");
-    }
-
-    fn small(algorithm: Algorithm) -> AgentConfig {
-        AgentConfig {
-            algorithm,
-            hidden: [16, 16],
-            batch_size: 8,
-            learning_starts: 8,
-            target_update_every: 5,
-            ..Default::default()
-        }
-    }
-
-    #[test]
-    fn variants_by_config() {
-        for (alg, dueling, per) in [
-            (Algorithm::Dqn, false, false),
-            (Algorithm::ProDueling, true, true),
-            (Algorithm::Dueling, true, false),
-            (Algorithm::Per, false, true),
-        ] {
-            let a = Agent::new(small(alg), 14, 5).unwrap();
-            assert_eq!(matches!(a.shape().head, Head::Dueling(_)), dueling);
-            assert_eq!(matches!(a.replay(), Replay::Prioritized(_)), per);
-        }
-        assert_eq!(Algorithm::Dqn.default_reward(), RewardKind::Sparse);
-        assert_eq!(Algorithm::ProDueling.default_reward(), RewardKind::Paper);
-    }
-
-    #[test]
-    fn exploratory_actions_are_held_and_an_episode_end_lets_go() {
-        use crate::rl::schedule::EpsilonSchedule;
-        let explore_always = EpsilonSchedule { start: 1.0, end: 1.0, decay: 1.0, ..Default::default() };
-        let runs_of = |hold_max: Option<u32>| {
-            let cfg = AgentConfig { exploration: EpsilonSchedule { hold_max, ..explore_always.clone() }, ..small(Algorithm::ProDueling) };
-            let mut a = Agent::new(cfg, 3, 5).unwrap();
-            let acts: Vec<usize> = (0..2000).map(|_| a.act(&[0.0; 3]).unwrap()).collect();
-            // Runs of equal actions; with 5 actions, plain epsilon-greedy repeats one
-            // a fifth of the time.
-            let repeats = acts.windows(2).filter(|w| w[0] == w[1]).count() as f64 / 1999.0;
-            (a, repeats)
-        };
-        let (_, plain) = runs_of(None);
-        assert!((plain - 0.2).abs() < 0.04, "plain epsilon-greedy repeats {plain}");
-        let (mut held, repeats) = runs_of(Some(50));
-        // Mean hold 2.77 steps: about 64 % of the steps continue a hold, plus the
-        // fifth of the rest that repeat by chance.
-        assert!(repeats > 0.6, "held exploration repeats {repeats}");
-        // An episode's end ends the hold: the next action is a fresh draw.
-        held.held = Some((4, 10));
-        held.end_episode().unwrap();
-        assert_eq!(held.held, None);
-        held.held = Some((4, 10));
-        held.abandon_episode();
-        assert_eq!(held.held, None);
-    }
-
-    #[test]
-    fn learning_waits_for_buffer_and_syncs_target() {
-        let mut a = Agent::new(small(Algorithm::ProDueling), 3, 2).unwrap();
-        let s = [0.1f32, 0.2, 0.3];
-        for k in 0..7 {
-            a.observe(&s, k % 2, 1.0, &s, false).unwrap();
-            assert!(a.learn().unwrap().is_none());
-        }
-        a.observe(&s, 0, 1.0, &s, true).unwrap();
-        assert!(a.learn().unwrap().is_some());
-        assert_ne!(a.online().params(), a.target().params());
-        for _ in 0..4 {
-            a.observe(&s, 0, 1.0, &s, false).unwrap();
-            a.learn().unwrap();
-        }
-        assert_eq!(a.counters().learn_steps, 5);
-        assert_eq!(a.online().params(), a.target().params());
-    }
-
-    /// `gradient_steps: k` takes k gradient steps per learning step, each
-    /// counted (target period, beta) as one learning step.
-    #[test]
-    fn gradient_steps_count_as_learning_steps() {
-        let s = [0.1f32, 0.2, 0.3];
-        let filled = |k: u32| {
-            let mut a = Agent::new(AgentConfig { gradient_steps: k, ..small(Algorithm::ProDueling) }, 3, 2).unwrap();
-            for i in 0..8 {
-                a.observe(&s, i % 2, 1.0, &s, i == 7).unwrap();
-            }
-            a
-        };
-        // Target copy every 5 learning steps (small()): 5 gradient steps in
-        // one learning step end on a copy, 3 do not.
-        let mut five = filled(5);
-        let beta0 = five.beta();
-        let stats = five.learn().unwrap().expect("due");
-        assert!(stats.loss.is_finite() && stats.grad_norm > 0.0);
-        assert_eq!(five.counters().learn_steps, 5);
-        assert!(five.beta() > beta0);
-        assert_eq!(five.online().params(), five.target().params());
-        let mut three = filled(3);
-        three.learn().unwrap().expect("due");
-        assert_eq!(three.counters().learn_steps, 3);
-        assert_ne!(three.online().params(), three.target().params());
-        // One gradient step is not three: the networks differ.
-        let mut one = filled(1);
-        one.learn().unwrap().expect("due");
-        assert_ne!(one.online().params(), three.online().params());
-        for bad in [0, MAX_GRADIENT_STEPS + 1] {
-            assert!(Agent::new(AgentConfig { gradient_steps: bad, ..Default::default() }, 3, 2).is_err(), "k {bad}");
-        }
-    }
-
-    /// Stored transitions in slot order: (state[0], action, reward, next[0], terminal, horizon).
-    fn stored(a: &Agent) -> Vec<(f32, u8, f32, f32, u8, u8)> {
-        let st = a.replay().store();
-        (0..st.len())
-            .map(|i| (st.states[i * st.dim()], st.actions[i], st.rewards[i], st.next_states[i * st.dim()], st.terminals[i], st.horizons[i]))
-            .collect()
-    }
-
-    #[test]
-    fn n_step_returns_sum_discounted_rewards_and_shorten_at_the_end() {
-        let cfg = AgentConfig { n_step: 3, gamma: 0.5, ..small(Algorithm::ProDueling) };
-        let mut a = Agent::new(cfg, 1, 2).unwrap();
-        // A timeout after 5 steps: states 0..=5, rewards 1..=5.
-        for k in 0..5 {
-            a.observe(&[k as f32], k % 2, (k + 1) as f32, &[(k + 1) as f32], false).unwrap();
-            assert_eq!(a.replay().len(), k.saturating_sub(1), "a step waits for its n-step return");
-        }
-        a.end_episode().unwrap();
-        assert_eq!(
-            stored(&a),
-            vec![
-                (0.0, 0, 1.0 + 0.5 * 2.0 + 0.25 * 3.0, 3.0, 0, 3),
-                (1.0, 1, 2.0 + 0.5 * 3.0 + 0.25 * 4.0, 4.0, 0, 3),
-                (2.0, 0, 3.0 + 0.5 * 4.0 + 0.25 * 5.0, 5.0, 0, 3),
-                // Cut off by the timeout: shorter, bootstrapped from the last state.
-                (3.0, 1, 4.0 + 0.5 * 5.0, 5.0, 0, 2),
-                (4.0, 0, 5.0, 5.0, 0, 1),
-            ]
-        );
-        assert_eq!(a.counters().env_steps, 5);
-        // A collision at the third step: every pending step is terminal.
-        let mut b = Agent::new(AgentConfig { n_step: 3, gamma: 0.5, ..small(Algorithm::Dqn) }, 1, 2).unwrap();
-        b.observe(&[0.0], 0, 1.0, &[1.0], false).unwrap();
-        b.observe(&[1.0], 0, 2.0, &[2.0], false).unwrap();
-        b.observe(&[2.0], 1, -4.0, &[3.0], true).unwrap();
-        b.end_episode().unwrap();
-        assert_eq!(
-            stored(&b),
-            vec![
-                (0.0, 0, 1.0 + 0.5 * 2.0 - 0.25 * 4.0, 3.0, 1, 3),
-                (1.0, 0, 2.0 - 0.5 * 4.0, 3.0, 1, 2),
-                (2.0, 1, -4.0, 3.0, 1, 1),
-            ]
-        );
-        // A given-up episode leaves nothing behind for the next one.
-        b.observe(&[7.0], 0, 1.0, &[8.0], false).unwrap();
-        b.abandon_episode();
-        b.end_episode().unwrap();
-        assert_eq!(b.replay().len(), 3);
-    }
-
-    #[test]
-    fn one_step_is_n_step_one() {
-        let mut a = Agent::new(small(Algorithm::Dqn), 1, 2).unwrap();
-        a.observe(&[0.0], 1, 2.0, &[1.0], false).unwrap();
-        a.end_episode().unwrap();
-        assert_eq!(stored(&a), vec![(0.0, 1, 2.0, 1.0, 0, 1)]);
-    }
-
-    #[test]
-    fn soft_target_updates_move_part_way() {
-        let cfg = AgentConfig { target_tau: 0.25, target_update_every: 1, ..small(Algorithm::Dqn) };
-        let mut a = Agent::new(cfg, 3, 2).unwrap();
-        let s = [0.1f32, 0.2, 0.3];
-        for k in 0..8 {
-            a.observe(&s, k % 2, 1.0, &s, false).unwrap();
-        }
-        let before = a.target().params().to_vec();
-        a.learn().unwrap().unwrap();
-        let (online, target) = (a.online().params(), a.target().params());
-        for i in 0..before.len() {
-            let want = before[i] + 0.25 * (online[i] - before[i]);
-            assert!((target[i] - want).abs() <= 1e-6 * (1.0 + want.abs()), "param {i}: {} vs {want}", target[i]);
-        }
-        assert_ne!(online, target);
-        for bad in [0.0, 1.5, f64::NAN] {
-            assert!(Agent::new(AgentConfig { target_tau: bad, ..Default::default() }, 3, 2).is_err(), "tau {bad}");
-        }
-        for bad in [0, MAX_N_STEP + 1] {
-            assert!(Agent::new(AgentConfig { n_step: bad, ..Default::default() }, 3, 2).is_err(), "n {bad}");
-        }
-    }
-
-    #[test]
-    fn bad_inputs_are_errors() {
-        let mut a = Agent::new(small(Algorithm::Dqn), 3, 2).unwrap();
-        assert!(matches!(a.act(&[0.0; 4]), Err(RlError::Dimension { .. })));
-        assert!(matches!(a.observe(&[0.0; 3], 2, 0.0, &[0.0; 3], false), Err(RlError::Action { .. })));
-        assert!(a.observe(&[0.0; 3], 1, f32::NAN, &[0.0; 3], false).is_err());
-        let bad = AgentConfig { gamma: 1.5, ..Default::default() };
-        assert!(matches!(Agent::new(bad, 3, 2), Err(RlError::Config { .. })));
-    }
-
-    #[test]
-    fn same_seed_same_behaviour() {
-        let run = || {
-            let mut a = Agent::new(small(Algorithm::ProDueling), 3, 4).unwrap();
-            let mut acts = vec![];
-            for k in 0..60 {
-                let s = [(k as f32 * 0.3).sin(), (k as f32 * 0.7).cos(), 0.5];
-                let act = a.act(&s).unwrap();
-                acts.push(act);
-                a.observe(&s, act, (act as f32) - 1.0, &s, k % 10 == 9).unwrap();
-                a.learn().unwrap();
-                if k % 10 == 9 {
-                    a.end_episode().unwrap();
-                }
-            }
-            (acts, a.online().params().to_vec())
-        };
-        assert_eq!(run(), run());
-    }
-
-    /// A 10-state chain: actions 0 = left, 1 = right; reaching state 9 ends
-    /// the episode with +10, every other step costs -1; start states are
-    /// drawn uniformly from 0..=8 by the environment's own RNG; 30-step limit
-    /// (truncation). The optimal policy is "right" everywhere.
-    fn learns_chain(algorithm: Algorithm) {
-        let cfg = AgentConfig {
-            algorithm,
-            seed: 7,
-            hidden: [32, 32],
-            optimizer: AdamConfig { learning_rate: 1e-3, ..Default::default() },
-            gamma: 0.9,
-            batch_size: 32,
-            learning_starts: 64,
-            target_update_every: 50,
-            replay: ReplayConfig { capacity: 2000, beta_steps: 3000, ..Default::default() },
-            exploration: EpsilonSchedule {
-                kind: super::super::schedule::DecayKind::Linear,
-                unit: super::super::schedule::DecayUnit::Step,
-                start: 1.0,
-                end: 0.05,
-                duration: 2000,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        let mut agent = Agent::new(cfg, 10, 2).unwrap();
-        let mut env_rng = ChaCha8Rng::seed_from_u64(99);
-        let one_hot = |s: usize| {
-            let mut v = [0.0f32; 10];
-            v[s] = 1.0;
-            v
-        };
-        let budget = 4000; // environment steps
-        while agent.counters().env_steps < budget {
-            let mut s = env_rng.gen_range(0..9);
-            for _ in 0..30 {
-                let a = agent.act(&one_hot(s)).unwrap();
-                let s2 = if a == 1 { s + 1 } else { s.saturating_sub(1) };
-                let done = s2 == 9;
-                let r = if done { 10.0 } else { -1.0 };
-                agent.observe(&one_hot(s), a, r, &one_hot(s2), done).unwrap();
-                agent.learn().unwrap();
-                s = s2;
-                if done {
-                    break;
-                }
-            }
-            agent.end_episode().unwrap();
-        }
-        for s in 0..9 {
-            assert_eq!(agent.greedy(&one_hot(s)).unwrap(), 1, "{algorithm:?}: state {s}, Q = {:?}", agent.q_values(&one_hot(s)).unwrap());
-        }
-    }
-
-    #[test]
-    fn dqn_learns_chain() {
-        learns_chain(Algorithm::Dqn);
-    }
-
-    #[test]
-    fn pro_dueling_learns_chain() {
-        learns_chain(Algorithm::ProDueling);
-    }
-}
+mod tests;

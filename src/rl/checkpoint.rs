@@ -485,7 +485,7 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Restored, RlError> {
     }
     let (cap, dim) = (meta.capacity, meta.dim);
     let agent_actions = cfg.actions.len();
-    let n_step = cfg.agent.n_step.max(1);
+    let n_step = cfg.agent.max_n_step();
     {
         let store = agent.replay.store_mut();
         f.f32_into("replay.states", &[cap, dim], &mut store.states)?;
@@ -505,7 +505,7 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Restored, RlError> {
             if let Some(i) = store.horizons.iter().position(|&h| h == 0 || usize::from(h) > n_step) {
                 return Err(ck_err(
                     f.path,
-                    format!("tensor `replay.horizons` has {} at slot {i} (1 to the config's n_step {n_step})", store.horizons[i]),
+                    format!("tensor `replay.horizons` has {} at slot {i} (1 to the config's largest n_step {n_step})", store.horizons[i]),
                 ));
             }
         } else {

@@ -47,7 +47,7 @@ pub mod trainer;
 pub(crate) mod test_env;
 
 pub use action::ActionConfig;
-pub use agent::{Agent, AgentConfig, Algorithm, Counters, RestartPoint};
+pub use agent::{AfterConvergence, Agent, AgentConfig, Algorithm, Counters, RestartPoint};
 pub use config::{RlConfig, TrainerConfig};
 pub use env::{Observation, RobotEnv};
 pub use error::{EnvError, RlError};
@@ -60,5 +60,5 @@ pub use schedule::EpsilonSchedule;
 pub use sim_env::{SimEnv, SimEnvConfig};
 pub use state::{StateBuilder, StateConfig};
 pub use task::{Task, TaskLogic};
-pub use record::{episodes_since_goal, fewest_goal_steps, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
+pub use record::{episodes_since_goal, fewest_goal_steps, has_converged, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 pub use trainer::{shaping_field, Trainer};

@@ -132,3 +132,17 @@ pub struct RunEnd {
     /// `true` when the stop flag ended the run early.
     pub stopped: bool,
 }
+
+/// Episodes in the window of the README's convergence definition.
+pub const CONVERGENCE_WINDOW: usize = 20;
+/// Goals that window needs (90 % of 20).
+pub const CONVERGENCE_GOALS: usize = 18;
+
+/// Whether some [`CONVERGENCE_WINDOW`] training episodes in a row hold at
+/// least [`CONVERGENCE_GOALS`] goals: the README's convergence, which
+/// `report::convergence_index` dates (with its default options).
+pub fn has_converged(records: &[EpisodeRecord]) -> bool {
+    records
+        .windows(CONVERGENCE_WINDOW)
+        .any(|w| w.iter().filter(|r| r.outcome == Outcome::Goal).count() >= CONVERGENCE_GOALS)
+}

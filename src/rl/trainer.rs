@@ -7,7 +7,7 @@ use super::agent::Agent;
 use super::config::RlConfig;
 use super::env::RobotEnv;
 use super::outcome::Outcome;
-use super::record::{episodes_since_goal, fewest_goal_steps, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
+use super::record::{episodes_since_goal, fewest_goal_steps, has_converged, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 use super::checkpoint::{Restored, Saved};
 use super::reward::Shaping;
 use super::state::wrap_angle;
@@ -342,6 +342,9 @@ impl Trainer {
         // Steps of an episode given up before (a dead simulator, a stop) are
         // not joined to this one's n-step returns.
         self.agent.abandon_episode();
+        if self.cfg.agent.after_convergence.is_some() {
+            self.agent.set_converged(has_converged(&self.records));
+        }
         let epsilon = self.agent.epsilon();
         let mut start = self.task.start;
         let spread = self.cfg.trainer.start_yaw_spread;

@@ -554,3 +554,40 @@ fn holds_end_after_the_goals_asked_for() {
     t.run(&mut small_env(), 2, &mut |_| Ok(()), None).unwrap();
     assert!(t.agent.holds_allowed());
 }
+
+/// `agent.after_convergence` takes over in the episode after the first
+/// converged window, and a run resumed from a checkpoint written after
+/// the switch (5-step transitions in its replay, n_step 3 in its config)
+/// goes on as the uninterrupted run.
+#[test]
+fn after_convergence_takes_over_and_survives_a_resume() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.agent.n_step = 3;
+    cfg.agent.after_convergence = Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(7) });
+    cfg.trainer.eval_every = 0;
+    let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
+    t.run(&mut small_env(), 20, &mut |_| Ok(()), None).unwrap();
+    assert!(!has_converged(t.records()) && !t.agent.converged(), "the small task has not converged by itself");
+    // As if episodes 0-17 had reached the goal: 18 of the first 20.
+    for r in &mut t.records[..18] {
+        r.outcome = Outcome::Goal;
+    }
+    assert!(has_converged(t.records()));
+    assert!(!t.agent.converged(), "the switch happens at the next episode's start");
+    let dir = temp_dir("after_convergence");
+    let ck = dir.join("checkpoint");
+    t.save_checkpoint(&ck).unwrap();
+    let mut straight = t.clone();
+    straight.run(&mut small_env(), 24, &mut |_| Ok(()), None).unwrap();
+    assert!(straight.agent.converged());
+    let longest = straight.agent.replay.store_mut().horizons.iter().copied().max().unwrap();
+    assert_eq!(longest, 5, "5-step transitions after the switch");
+    let mut resumed = Trainer::resume(&ck).unwrap();
+    resumed.run(&mut small_env(), 22, &mut |_| Ok(()), None).unwrap();
+    resumed.save_checkpoint(&ck).unwrap();
+    let mut resumed = Trainer::resume(&ck).unwrap();
+    resumed.run(&mut small_env(), 24, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(strip(resumed.records()), strip(straight.records()));
+    assert_same_agent(&resumed.agent, &straight.agent);
+    let _ = std::fs::remove_dir_all(&dir);
+}
