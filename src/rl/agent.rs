@@ -155,13 +155,15 @@ pub struct AgentConfig {
 /// 18 goals in some 20 episodes in a row). The trainer switches at the
 /// start of the episode after that window; a key left out keeps the value
 /// above.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AfterConvergence {
     /// `agent.n_step` from then on.
     pub n_step: Option<usize>,
     /// `agent.target_update_every` from then on.
     pub target_update_every: Option<u64>,
+    /// `agent.optimizer.learning_rate` from then on (Adam's moments stay).
+    pub learning_rate: Option<f64>,
 }
 
 impl Default for AgentConfig {
@@ -251,6 +253,9 @@ impl AgentConfig {
             }
             if a.target_update_every == Some(0) {
                 return Err(RlError::config("agent.after_convergence.target_update_every", 0, "must be > 0"));
+            }
+            if let Some(lr) = a.learning_rate.filter(|lr| !(lr.is_finite() && *lr > 0.0)) {
+                return Err(RlError::config("agent.after_convergence.learning_rate", lr, "must be > 0"));
             }
         }
         self.replay.validate()?;
@@ -516,6 +521,8 @@ impl Agent {
             return;
         }
         self.converged = converged;
+        let after_lr = self.cfg.after_convergence.filter(|_| converged).and_then(|a| a.learning_rate);
+        self.learner.adam.set_learning_rate(after_lr.unwrap_or(self.cfg.optimizer.learning_rate));
         let n = self.n_step_now();
         if self.nstep.as_ref().map_or(1, |q| q.n) != n {
             let dim = self.shape().input;

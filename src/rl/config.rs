@@ -116,13 +116,13 @@ pub struct TrainerConfig {
     /// `[-start_yaw_spread, start_yaw_spread]` radians, from the agent's
     /// seeded RNG (default `0`: the task's yaw, no draw, the paper's fixed
     /// start). Greedy evaluations always start at the task's pose. Not in the
-    /// paper: exploring starts against the heading-reward trap (README,
-    /// "What the trap is"), measured as the `start_yaw` rows.
+    /// paper: exploring starts, tried against the heading-reward trap
+    /// (README, "What the trap is"); measured as the `start_yaw` rows, they
+    /// delayed first goals instead.
     pub start_yaw_spread: f64,
     /// Draw start headings ([`Self::start_yaw_spread`]) only until this many
     /// training episodes have reached the goal (default `null`: for the
-    /// whole run). Exploring starts against the trap, which only holds
-    /// before the first goal, without making the rest of the run harder.
+    /// whole run), so that the rest of the run starts where the task does.
     pub start_yaw_until_goals: Option<u32>,
 }
 

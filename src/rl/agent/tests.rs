@@ -302,7 +302,7 @@ fn pro_dueling_learns_chain() {
 /// from the episode after the switch on, and nothing before it.
 #[test]
 fn after_convergence_switches_horizon_and_target_period() {
-    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3) };
+    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5) };
     let cfg = AgentConfig { n_step: 2, gamma: 0.5, target_update_every: 100, after_convergence: Some(after), ..small(Algorithm::ProDueling) };
     let mut a = Agent::new(cfg.clone(), 1, 2).unwrap();
     let episode = |a: &mut Agent, from: usize| {
@@ -313,7 +313,9 @@ fn after_convergence_switches_horizon_and_target_period() {
     };
     episode(&mut a, 0);
     assert!(stored(&a).iter().all(|t| t.5 <= 2), "before: 2-step returns");
+    assert_eq!(a.learner.adam.config().learning_rate, 1e-4);
     a.set_converged(true);
+    assert_eq!(a.learner.adam.config().learning_rate, 5e-5);
     episode(&mut a, 10);
     let horizons: Vec<u8> = stored(&a)[6..].iter().map(|t| t.5).collect();
     assert_eq!(horizons, [4, 4, 4, 3, 2, 1], "after: 4-step returns, shorter at the timeout");
@@ -332,6 +334,7 @@ fn after_convergence_switches_horizon_and_target_period() {
     for (bad, field) in [
         (AfterConvergence { n_step: Some(0), ..after }, "agent.after_convergence.n_step"),
         (AfterConvergence { target_update_every: Some(0), ..after }, "agent.after_convergence.target_update_every"),
+        (AfterConvergence { learning_rate: Some(f64::NAN), ..after }, "agent.after_convergence.learning_rate"),
     ] {
         let e = Agent::new(AgentConfig { after_convergence: Some(bad), ..cfg.clone() }, 1, 2).unwrap_err();
         assert!(e.to_string().contains(field), "{e}");

@@ -61,6 +61,12 @@ impl Adam {
         &self.cfg
     }
 
+    /// Sets the learning rate of the next steps (moments and step count
+    /// stay).
+    pub fn set_learning_rate(&mut self, learning_rate: f64) {
+        self.cfg.learning_rate = learning_rate;
+    }
+
     /// One update of `params` with `grads`.
     pub fn step(&mut self, params: &mut [f32], grads: &[f32]) {
         self.t += 1;
