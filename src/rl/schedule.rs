@@ -64,9 +64,9 @@ pub struct EpsilonSchedule {
     /// Exponent `mu` of the hold's zeta distribution, `P(n) ~ n^-mu`
     /// (default `2.0`, Dabney et al.'s choice).
     pub hold_exponent: f64,
-    /// Start a hold with probability `epsilon / E[n]` instead of `epsilon`,
-    /// so that the share of exploratory steps stays `epsilon` and only their
-    /// order changes (default `false`: Dabney et al.'s rule, under which
+    /// Start a hold with probability `epsilon / (m - epsilon (m - 1))`, `m`
+    /// the mean hold, instead of `epsilon`, so that the share of exploratory
+    /// steps stays `epsilon` and only their order changes (default `false`: Dabney et al.'s rule, under which
     /// holds multiply the share by the mean hold, 2.8 steps for
     /// `hold_max: 50`).
     pub hold_keeps_share: bool,
@@ -114,11 +114,10 @@ impl EpsilonSchedule {
     /// cumulative zeta weight reaches `u`.
     pub fn hold_steps(&self, u: f64) -> u32 {
         let Some(max) = self.hold_max else { return 1 };
-        let weight = |n: u32| (n as f64).powf(-self.hold_exponent);
-        let total: f64 = (1..=max).map(weight).sum();
+        let total: f64 = self.hold_weights(max).map(|(_, w)| w).sum();
         let mut acc = 0.0;
-        for n in 1..=max {
-            acc += weight(n);
+        for (n, w) in self.hold_weights(max) {
+            acc += w;
             if u * total < acc {
                 return n;
             }
@@ -129,9 +128,13 @@ impl EpsilonSchedule {
     /// Mean of [`Self::hold_steps`] (1 without holds).
     pub fn mean_hold(&self) -> f64 {
         let Some(max) = self.hold_max else { return 1.0 };
-        let weight = |n: u32| (n as f64).powf(-self.hold_exponent);
-        let total: f64 = (1..=max).map(weight).sum();
-        (1..=max).map(|n| n as f64 * weight(n)).sum::<f64>() / total
+        let total: f64 = self.hold_weights(max).map(|(_, w)| w).sum();
+        self.hold_weights(max).map(|(n, w)| n as f64 * w).sum::<f64>() / total
+    }
+
+    /// The unnormalised zeta weights `(n, n^-mu)` for `n` in `1..=max`.
+    fn hold_weights(&self, max: u32) -> impl Iterator<Item = (u32, f64)> + '_ {
+        (1..=max).map(move |n| (n, (n as f64).powf(-self.hold_exponent)))
     }
 
     /// Probability that a step not inside a hold starts an exploratory
