@@ -413,6 +413,8 @@ pub struct Agent {
     held: Option<(usize, u32)>,
     /// `false` turns holds off (the trainer's `exploration.hold_until_goals`).
     holds_allowed: bool,
+    /// `exploration.mean_hold()`, computed once.
+    mean_hold: f64,
     /// Whether `agent.after_convergence` applies (set by the trainer).
     converged: bool,
 }
@@ -455,6 +457,7 @@ impl Agent {
             counters: Counters::default(),
             held: None,
             holds_allowed: true,
+            mean_hold: cfg.exploration.mean_hold(),
             converged: false,
             cfg,
         })
@@ -521,8 +524,8 @@ impl Agent {
             return;
         }
         self.converged = converged;
-        let after_lr = self.cfg.after_convergence.filter(|_| converged).and_then(|a| a.learning_rate);
-        self.learner.adam.set_learning_rate(after_lr.unwrap_or(self.cfg.optimizer.learning_rate));
+        let lr = self.after().learning_rate.unwrap_or(self.cfg.optimizer.learning_rate);
+        self.learner.adam.set_learning_rate(lr);
         let n = self.n_step_now();
         if self.nstep.as_ref().map_or(1, |q| q.n) != n {
             let dim = self.shape().input;
@@ -536,16 +539,19 @@ impl Agent {
         self.converged
     }
 
+    /// The `after_convergence` values in force (none before the switch).
+    fn after(&self) -> AfterConvergence {
+        self.cfg.after_convergence.filter(|_| self.converged).unwrap_or_default()
+    }
+
     /// The n-step horizon in force.
     fn n_step_now(&self) -> usize {
-        let after = self.cfg.after_convergence.filter(|_| self.converged).and_then(|a| a.n_step);
-        after.unwrap_or(self.cfg.n_step)
+        self.after().n_step.unwrap_or(self.cfg.n_step)
     }
 
     /// The target period in force.
     fn target_update_every_now(&self) -> u64 {
-        let after = self.cfg.after_convergence.filter(|_| self.converged).and_then(|a| a.target_update_every);
-        after.unwrap_or(self.cfg.target_update_every)
+        self.after().target_update_every.unwrap_or(self.cfg.target_update_every)
     }
 
     /// Whether exploratory actions may be held now ([`Self::allow_holds`]).
@@ -555,15 +561,11 @@ impl Agent {
     }
 
     /// A draw uniform in `[-half_width, half_width]` from the agent's RNG
-    /// (checkpointed with it), for the trainer's randomized starts; 0
-    /// without a draw when `half_width` is 0, so that the RNG's stream is
-    /// untouched.
+    /// (checkpointed with it), for the trainer's randomized starts. It
+    /// advances the RNG: the trainer calls it only when a spread is asked
+    /// for, so that runs without one stay bit-identical.
     pub fn draw_symmetric(&mut self, half_width: f64) -> f64 {
-        if half_width > 0.0 {
-            self.rng.gen_range(-half_width..=half_width)
-        } else {
-            0.0
-        }
+        self.rng.gen_range(-half_width..=half_width)
     }
 
     /// Current importance-sampling exponent (prioritized replay).
@@ -609,14 +611,15 @@ impl Agent {
             self.held = (left > 1).then(|| (a, left - 1));
             return Ok(a);
         }
-        let eps = if self.holds_allowed {
-            self.cfg.exploration.start_probability(self.epsilon())
+        let holds = self.holds_allowed && self.cfg.exploration.hold_max.is_some();
+        let eps = if holds {
+            self.cfg.exploration.start_probability_given(self.epsilon(), self.mean_hold)
         } else {
             self.epsilon()
         };
         if self.rng.gen::<f64>() < eps {
             let a = self.rng.gen_range(0..self.shape().actions);
-            if self.holds_allowed && self.cfg.exploration.hold_max.is_some() {
+            if holds {
                 let n = self.cfg.exploration.hold_steps(self.rng.gen::<f64>());
                 self.held = (n > 1).then(|| (a, n - 1));
             }

@@ -140,9 +140,15 @@ impl EpsilonSchedule {
     /// Probability that a step not inside a hold starts an exploratory
     /// action, at exploration rate `epsilon`.
     pub fn start_probability(&self, epsilon: f64) -> f64 {
+        self.start_probability_given(epsilon, self.mean_hold())
+    }
+
+    /// [`Self::start_probability`] with the mean hold already known (the
+    /// agent computes it once, not at every step).
+    pub fn start_probability_given(&self, epsilon: f64, mean_hold: f64) -> f64 {
         if self.hold_keeps_share && self.hold_max.is_some() {
             // Share of exploratory steps p m / (1 - p + p m) = epsilon.
-            let m = self.mean_hold();
+            let m = mean_hold;
             epsilon / (m - epsilon * (m - 1.0))
         } else {
             epsilon
