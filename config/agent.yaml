@@ -37,7 +37,7 @@ agent:
   target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
   n_step: 3                    # NOT THE PAPER'S (1): 3-step returns (Hessel et al. 2018)
   double_dqn: false            # the paper has none
-  after_convergence: null      # {n_step, target_update_every, learning_rate}: values that replace the ones above once
+  after_convergence: null      # {n_step, target_update_every, learning_rate, epsilon_end}: values that replace the ones above (epsilon_end: exploration.end) once
                                #   18 of 20 training episodes in a row reached the goal (not in the paper, README)
   replay:
     capacity: 100000           # NOT THE PAPER'S (Table II: 10000, about 30 episodes): no forgetting

@@ -164,6 +164,11 @@ pub struct AfterConvergence {
     pub target_update_every: Option<u64>,
     /// `agent.optimizer.learning_rate` from then on (Adam's moments stay).
     pub learning_rate: Option<f64>,
+    /// `agent.gradient_steps` from then on.
+    pub gradient_steps: Option<u32>,
+    /// `agent.exploration.end` from then on: the schedule goes on decaying
+    /// to this floor instead (a larger value raises epsilon to it).
+    pub epsilon_end: Option<f64>,
 }
 
 impl Default for AgentConfig {
@@ -256,6 +261,12 @@ impl AgentConfig {
             }
             if let Some(lr) = a.learning_rate.filter(|lr| !(lr.is_finite() && *lr > 0.0)) {
                 return Err(RlError::config("agent.after_convergence.learning_rate", lr, "must be > 0"));
+            }
+            if let Some(g) = a.gradient_steps.filter(|g| !(1..=MAX_GRADIENT_STEPS).contains(g)) {
+                return Err(RlError::config("agent.after_convergence.gradient_steps", g, "must be in 1..=64 (MAX_GRADIENT_STEPS)"));
+            }
+            if let Some(e) = a.epsilon_end.filter(|e| !(0.0..=1.0).contains(e)) {
+                return Err(RlError::config("agent.after_convergence.epsilon_end", e, "must be in [0, 1]"));
             }
         }
         self.replay.validate()?;
@@ -497,9 +508,11 @@ impl Agent {
     pub fn epsilon(&self) -> f64 {
         let c = &self.counters;
         let r = c.exploration_restart.unwrap_or_default();
-        self.cfg
-            .exploration
-            .epsilon_since(c.exploration_restart.is_some(), c.episodes - r.episodes, c.env_steps - r.env_steps)
+        let (restarted, episodes, steps) = (c.exploration_restart.is_some(), c.episodes - r.episodes, c.env_steps - r.env_steps);
+        match self.after().epsilon_end {
+            None => self.cfg.exploration.epsilon_since(restarted, episodes, steps),
+            Some(end) => EpsilonSchedule { end, ..self.cfg.exploration.clone() }.epsilon_since(restarted, episodes, steps),
+        }
     }
 
     /// Starts the epsilon schedule again from `exploration.restart_epsilon`
@@ -690,7 +703,7 @@ impl Agent {
         if !self.ready_to_learn() {
             return Ok(None);
         }
-        let n = self.cfg.gradient_steps;
+        let n = self.after().gradient_steps.unwrap_or(self.cfg.gradient_steps);
         let (mut loss, mut grad_norm, mut mean_q) = (0.0f64, 0.0f64, 0.0f64);
         for _ in 0..n {
             let s = self.gradient_step()?;

@@ -2,6 +2,7 @@
 //! updates, exploration and its holds.
 
 use super::*;
+use crate::rl::schedule::DecayUnit;
 
 #[test]
 fn algorithm_names_round_trip_and_match_serde() {
@@ -302,8 +303,16 @@ fn pro_dueling_learns_chain() {
 /// from the episode after the switch on, and nothing before it.
 #[test]
 fn after_convergence_switches_horizon_and_target_period() {
-    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5) };
-    let cfg = AgentConfig { n_step: 2, gamma: 0.5, target_update_every: 100, after_convergence: Some(after), ..small(Algorithm::ProDueling) };
+    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01) };
+    let exploration = EpsilonSchedule { unit: DecayUnit::Step, decay: 0.5, ..Default::default() };
+    let cfg = AgentConfig {
+        n_step: 2,
+        gamma: 0.5,
+        target_update_every: 100,
+        exploration,
+        after_convergence: Some(after),
+        ..small(Algorithm::ProDueling)
+    };
     let mut a = Agent::new(cfg.clone(), 1, 2).unwrap();
     let episode = |a: &mut Agent, from: usize| {
         for k in from..from + 6 {
@@ -314,9 +323,12 @@ fn after_convergence_switches_horizon_and_target_period() {
     episode(&mut a, 0);
     assert!(stored(&a).iter().all(|t| t.5 <= 2), "before: 2-step returns");
     assert_eq!(a.learner.adam.config().learning_rate, 1e-4);
+    assert_eq!(a.epsilon(), 0.05, "0.5^6 is below exploration.end");
     a.set_converged(true);
     assert_eq!(a.learner.adam.config().learning_rate, 5e-5);
+    assert_eq!(a.epsilon(), 0.5f64.powi(6), "the schedule goes on decaying to the new floor");
     episode(&mut a, 10);
+    assert_eq!(a.epsilon(), 0.01);
     let horizons: Vec<u8> = stored(&a)[6..].iter().map(|t| t.5).collect();
     assert_eq!(horizons, [4, 4, 4, 3, 2, 1], "after: 4-step returns, shorter at the timeout");
     // Target copies every 3 learning steps now (100 before).
@@ -325,7 +337,10 @@ fn after_convergence_switches_horizon_and_target_period() {
         a.learn().unwrap();
         synced.push(a.online().params() == a.target().params());
     }
-    assert_eq!(synced, [false, false, true, false, false, true], "learn steps 1-6, copies at 3 and 6");
+    // Two gradient steps per learning step: copies at 3, 6, 9 and 12, so
+    // online and target are equal after learning steps 3 (6) and 6 (12).
+    assert_eq!(synced, [false, false, true, false, false, true]);
+    assert_eq!(a.counters().learn_steps, 12);
     // Without after_convergence the switch changes nothing.
     let mut plain = Agent::new(AgentConfig { after_convergence: None, ..cfg.clone() }, 1, 2).unwrap();
     plain.set_converged(true);
@@ -335,6 +350,8 @@ fn after_convergence_switches_horizon_and_target_period() {
         (AfterConvergence { n_step: Some(0), ..after }, "agent.after_convergence.n_step"),
         (AfterConvergence { target_update_every: Some(0), ..after }, "agent.after_convergence.target_update_every"),
         (AfterConvergence { learning_rate: Some(f64::NAN), ..after }, "agent.after_convergence.learning_rate"),
+        (AfterConvergence { epsilon_end: Some(1.5), ..after }, "agent.after_convergence.epsilon_end"),
+        (AfterConvergence { gradient_steps: Some(0), ..after }, "agent.after_convergence.gradient_steps"),
     ] {
         let e = Agent::new(AgentConfig { after_convergence: Some(bad), ..cfg.clone() }, 1, 2).unwrap_err();
         assert!(e.to_string().contains(field), "{e}");

@@ -563,7 +563,7 @@ fn holds_end_after_the_goals_asked_for() {
 fn after_convergence_takes_over_and_survives_a_resume() {
     let mut cfg = small_cfg(Algorithm::ProDueling);
     cfg.agent.n_step = 3;
-    cfg.agent.after_convergence = Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(7), learning_rate: Some(2e-4) });
+    cfg.agent.after_convergence = Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(7), learning_rate: Some(2e-4), gradient_steps: Some(2), epsilon_end: Some(0.02) });
     cfg.trainer.eval_every = 0;
     let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
     t.run(&mut small_env(), 20, &mut |_| Ok(()), None).unwrap();
@@ -580,6 +580,7 @@ fn after_convergence_takes_over_and_survives_a_resume() {
     let mut straight = t.clone();
     straight.run(&mut small_env(), 24, &mut |_| Ok(()), None).unwrap();
     assert!(straight.agent.converged());
+    assert_eq!(straight.agent.epsilon(), 0.02, "after_convergence.epsilon_end, not exploration.end");
     let longest = straight.agent.replay.store_mut().horizons.iter().copied().max().unwrap();
     assert_eq!(longest, 5, "5-step transitions after the switch");
     let mut resumed = Trainer::resume(&ck).unwrap();
