@@ -1,7 +1,7 @@
 # Learner configuration (src/rl), what train.launch, the train_*.launch files,
 # pd_train_sim and scripts/experiment.sh use unless given another file.
 # Unknown keys are errors. A missing key takes its built-in default, which is
-# the paper's protocol read literally (config/agent_paper.yaml); the five
+# the paper's protocol read literally (config/agent_paper.yaml); the six
 # values marked "NOT THE PAPER'S" below differ from it, for the reasons and
 # measurements in the README ("Where we differ from the paper"): the paper's
 # value is in each comment, and `config:=.../agent_paper.yaml` (launch files)
@@ -37,8 +37,11 @@ agent:
   target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
   n_step: 3                    # NOT THE PAPER'S (1): 3-step returns (Hessel et al. 2018)
   double_dqn: false            # the paper has none
-  after_convergence: null      # {n_step, target_update_every, learning_rate, epsilon_end}: values that replace the ones above (epsilon_end: exploration.end) once
-                               #   18 of 20 training episodes in a row reached the goal (not in the paper, README)
+  after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above once 18 of 20 training
+                               #   episodes in a row reached the goal (the README's convergence); also learning_rate,
+                               #   gradient_steps and epsilon_end (for exploration.end); null: none, the paper's
+    n_step: 5                  #   5-step returns from then on ...
+    target_update_every: 500   #   ... and a target copy every 500 learning steps: fewer dips after converging
   replay:
     capacity: 100000           # NOT THE PAPER'S (Table II: 10000, about 30 episodes): no forgetting
     alpha: 0.6                 # Schaul et al. 2016, proportional variant

@@ -8,5 +8,8 @@ agent:
   exploration:
     unit: episode
     decay: 0.98
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
 reward:
   goal: 1000.0

@@ -8,5 +8,8 @@ agent:
   exploration:
     unit: step
     decay: 0.999
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
 reward:
   goal: 1000.0

@@ -188,7 +188,7 @@ mod tests {
     /// changes the README lists under "Where we differ from the paper", and
     /// the ablation row `final` is the same configuration.
     #[test]
-    fn shipped_config_is_the_paper_plus_five_named_changes() {
+    fn shipped_config_is_the_paper_plus_six_named_changes() {
         use crate::rl::schedule::DecayUnit;
         let text = include_str!("../../config/agent.yaml");
         let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent.yaml")).unwrap();
@@ -199,6 +199,8 @@ mod tests {
         want.agent.n_step = 3;
         want.agent.replay.capacity = 100_000;
         want.reward.goal = 1000.0;
+        want.agent.after_convergence =
+            Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(500), ..Default::default() });
         assert_eq!(cfg, want);
         let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
         assert_eq!(row, want);

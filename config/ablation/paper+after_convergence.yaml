@@ -1,0 +1,6 @@
+# Ablation row (scripts/ablation.sh): the paper + 5-step returns and a target copy every 500 learning steps once the run has converged
+# Keys not given take the built-in defaults, the paper's literal reading (config/agent_paper.yaml).
+agent:
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
