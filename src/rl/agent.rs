@@ -166,6 +166,9 @@ pub struct AfterConvergence {
     pub learning_rate: Option<f64>,
     /// `agent.gradient_steps` from then on.
     pub gradient_steps: Option<u32>,
+    /// Switch once this many training episodes in all have reached the
+    /// goal, instead of at convergence (default `null`: at convergence).
+    pub from_goals: Option<u32>,
     /// `agent.exploration.end` from then on: the schedule goes on decaying
     /// to this floor instead (a larger value raises epsilon to it).
     pub epsilon_end: Option<f64>,
@@ -264,6 +267,9 @@ impl AgentConfig {
             }
             if let Some(g) = a.gradient_steps.filter(|g| !(1..=MAX_GRADIENT_STEPS).contains(g)) {
                 return Err(RlError::config("agent.after_convergence.gradient_steps", g, "must be in 1..=64 (MAX_GRADIENT_STEPS)"));
+            }
+            if a.from_goals == Some(0) {
+                return Err(RlError::config("agent.after_convergence.from_goals", 0, "must be > 0 or null"));
             }
             if let Some(e) = a.epsilon_end.filter(|e| !(0.0..=1.0).contains(e)) {
                 return Err(RlError::config("agent.after_convergence.epsilon_end", e, "must be in [0, 1]"));

@@ -342,13 +342,16 @@ impl Trainer {
         // Steps of an episode given up before (a dead simulator, a stop) are
         // not joined to this one's n-step returns.
         self.agent.abandon_episode();
-        if self.cfg.agent.after_convergence.is_some() {
-            self.agent.set_converged(has_converged(&self.records));
+        let goals_so_far = self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
+        if let Some(after) = self.cfg.agent.after_convergence {
+            self.agent.set_converged(match after.from_goals {
+                Some(k) => goals_so_far >= k as usize,
+                None => has_converged(&self.records),
+            });
         }
         let epsilon = self.agent.epsilon();
         let mut start = self.task.start;
         let spread = self.cfg.trainer.start_yaw_spread;
-        let goals_so_far = self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
         let before = |limit: Option<u32>| limit.map_or(true, |n| goals_so_far < n as usize);
         self.agent.allow_holds(before(self.cfg.agent.exploration.hold_until_goals));
         if spread > 0.0 && before(self.cfg.trainer.start_yaw_until_goals) {

@@ -303,7 +303,7 @@ fn pro_dueling_learns_chain() {
 /// from the episode after the switch on, and nothing before it.
 #[test]
 fn after_convergence_switches_horizon_and_target_period() {
-    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01) };
+    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01), from_goals: None };
     let exploration = EpsilonSchedule { unit: DecayUnit::Step, decay: 0.5, ..Default::default() };
     let cfg = AgentConfig {
         n_step: 2,
@@ -352,6 +352,7 @@ fn after_convergence_switches_horizon_and_target_period() {
         (AfterConvergence { learning_rate: Some(f64::NAN), ..after }, "agent.after_convergence.learning_rate"),
         (AfterConvergence { epsilon_end: Some(1.5), ..after }, "agent.after_convergence.epsilon_end"),
         (AfterConvergence { gradient_steps: Some(0), ..after }, "agent.after_convergence.gradient_steps"),
+        (AfterConvergence { from_goals: Some(0), ..after }, "agent.after_convergence.from_goals"),
     ] {
         let e = Agent::new(AgentConfig { after_convergence: Some(bad), ..cfg.clone() }, 1, 2).unwrap_err();
         assert!(e.to_string().contains(field), "{e}");

@@ -563,7 +563,7 @@ fn holds_end_after_the_goals_asked_for() {
 fn after_convergence_takes_over_and_survives_a_resume() {
     let mut cfg = small_cfg(Algorithm::ProDueling);
     cfg.agent.n_step = 3;
-    cfg.agent.after_convergence = Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(7), learning_rate: Some(2e-4), gradient_steps: Some(2), epsilon_end: Some(0.02) });
+    cfg.agent.after_convergence = Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(7), learning_rate: Some(2e-4), gradient_steps: Some(2), epsilon_end: Some(0.02), from_goals: None });
     cfg.trainer.eval_every = 0;
     let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
     t.run(&mut small_env(), 20, &mut |_| Ok(()), None).unwrap();
@@ -591,4 +591,27 @@ fn after_convergence_takes_over_and_survives_a_resume() {
     assert_eq!(strip(resumed.records()), strip(straight.records()));
     assert_same_agent(&resumed.agent, &straight.agent);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `after_convergence.from_goals`: the switch comes at the start of the
+/// episode after the k-th goal of the run, converged or not.
+#[test]
+fn after_convergence_can_switch_at_a_goal_count() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.agent.after_convergence =
+        Some(crate::rl::AfterConvergence { n_step: Some(5), from_goals: Some(2), ..Default::default() });
+    cfg.trainer.eval_every = 0;
+    let mut t = Trainer::new(cfg, small_task()).unwrap();
+    t.run(&mut small_env(), 3, &mut |_| Ok(()), None).unwrap();
+    for (r, outcome) in t.records.iter_mut().zip([Outcome::Goal, Outcome::Collision, Outcome::Timeout]) {
+        r.outcome = outcome;
+    }
+    t.run(&mut small_env(), 4, &mut |_| Ok(()), None).unwrap();
+    assert!(!t.agent.converged(), "one goal before episode 3");
+    for r in &mut t.records {
+        r.outcome = Outcome::Goal;
+    }
+    t.run(&mut small_env(), 5, &mut |_| Ok(()), None).unwrap();
+    assert!(t.agent.converged(), "four goals before episode 4, not converged by the README's definition");
+    assert!(!has_converged(t.records()));
 }
