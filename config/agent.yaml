@@ -39,7 +39,8 @@ agent:
   double_dqn: false            # the paper has none
   after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above once 18 of 20 training
                                #   episodes in a row reached the goal (the README's convergence); also learning_rate,
-                               #   gradient_steps and epsilon_end (for exploration.end); null: none, the paper's
+                               #   gradient_steps, epsilon_end (for exploration.end) and from_goals (switch at the
+                               #   run's k-th goal instead); null: none, the paper's
     n_step: 5                  #   5-step returns from then on ...
     target_update_every: 500   #   ... and a target copy every 500 learning steps: fewer dips after converging
   replay:
