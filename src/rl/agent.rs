@@ -144,9 +144,10 @@ pub struct AgentConfig {
     pub replay: ReplayConfig,
     /// Epsilon-greedy schedule.
     pub exploration: EpsilonSchedule,
-    /// Values that replace `n_step` and `target_update_every` once the
-    /// training run has converged (default `null`: none). Not in the paper;
-    /// README, "What we measured on the way".
+    /// Values that replace `n_step`, `target_update_every` and others once
+    /// the training run has converged (default `null`: none, the paper's;
+    /// `config/agent.yaml` sets 5-step returns and a 500-step target period).
+    /// README, "Where we differ from the paper".
     pub after_convergence: Option<AfterConvergence>,
 }
 
