@@ -153,9 +153,9 @@ pub struct AgentConfig {
 
 /// `agent.after_convergence`: what changes once a training run has
 /// converged, by the README's definition ([`has_converged`](super::has_converged):
-/// 18 goals in some 20 episodes in a row). The trainer switches at the
-/// start of the episode after that window; a key left out keeps the value
-/// above.
+/// 18 goals in some 20 episodes in a row), or after the run's
+/// `from_goals`-th goal. The trainer switches at the start of the next
+/// episode; a key left out keeps the value above.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AfterConvergence {
@@ -434,7 +434,7 @@ pub struct Agent {
     /// `exploration.mean_hold()`, computed once.
     mean_hold: f64,
     /// Whether `agent.after_convergence` applies (set by the trainer).
-    converged: bool,
+    switched: bool,
 }
 
 impl Agent {
@@ -476,7 +476,7 @@ impl Agent {
             held: None,
             holds_allowed: true,
             mean_hold: cfg.exploration.mean_hold(),
-            converged: false,
+            switched: false,
             cfg,
         })
     }
@@ -515,11 +515,13 @@ impl Agent {
     pub fn epsilon(&self) -> f64 {
         let c = &self.counters;
         let r = c.exploration_restart.unwrap_or_default();
-        let (restarted, episodes, steps) = (c.exploration_restart.is_some(), c.episodes - r.episodes, c.env_steps - r.env_steps);
-        match self.after().epsilon_end {
-            None => self.cfg.exploration.epsilon_since(restarted, episodes, steps),
-            Some(end) => EpsilonSchedule { end, ..self.cfg.exploration.clone() }.epsilon_since(restarted, episodes, steps),
-        }
+        let end = self.after().epsilon_end.unwrap_or(self.cfg.exploration.end);
+        self.cfg.exploration.epsilon_since_to(
+            c.exploration_restart.is_some(),
+            c.episodes - r.episodes,
+            c.env_steps - r.env_steps,
+            end,
+        )
     }
 
     /// Starts the epsilon schedule again from `exploration.restart_epsilon`
@@ -539,11 +541,11 @@ impl Agent {
     /// Switches `agent.after_convergence` on or off. Call it between
     /// episodes: the n-step queue, empty then, is rebuilt for the new
     /// horizon; an unfinished episode's steps would be dropped.
-    pub fn set_converged(&mut self, converged: bool) {
-        if converged == self.converged {
+    pub fn set_switched(&mut self, switched: bool) {
+        if switched == self.switched {
             return;
         }
-        self.converged = converged;
+        self.switched = switched;
         let lr = self.after().learning_rate.unwrap_or(self.cfg.optimizer.learning_rate);
         self.learner.adam.set_learning_rate(lr);
         let n = self.n_step_now();
@@ -553,15 +555,15 @@ impl Agent {
         }
     }
 
-    /// Whether `agent.after_convergence` applies now ([`Self::set_converged`]).
+    /// Whether `agent.after_convergence` applies now ([`Self::set_switched`]).
     #[cfg(test)]
-    pub(crate) fn converged(&self) -> bool {
-        self.converged
+    pub(crate) fn switched(&self) -> bool {
+        self.switched
     }
 
     /// The `after_convergence` values in force (none before the switch).
     fn after(&self) -> AfterConvergence {
-        self.cfg.after_convergence.filter(|_| self.converged).unwrap_or_default()
+        self.cfg.after_convergence.filter(|_| self.switched).unwrap_or_default()
     }
 
     /// The n-step horizon in force.

@@ -100,7 +100,13 @@ impl EpsilonSchedule {
     /// after the schedule's last restart ([`Self::restart_after`]), or after
     /// the start of training when `restarted` is `false`.
     pub fn epsilon_since(&self, restarted: bool, episodes: u64, steps: u64) -> f64 {
-        self.epsilon_from(if restarted { self.restart_epsilon } else { self.start }, episodes, steps)
+        self.epsilon_since_to(restarted, episodes, steps, self.end)
+    }
+
+    /// [`Self::epsilon_since`] with the floor `end` in place of
+    /// [`Self::end`] (`agent.after_convergence.epsilon_end`).
+    pub fn epsilon_since_to(&self, restarted: bool, episodes: u64, steps: u64, end: f64) -> f64 {
+        self.epsilon_from(if restarted { self.restart_epsilon } else { self.start }, end, episodes, steps)
     }
 
     /// `true` when `since_goal` training episodes in a row without a goal
@@ -157,11 +163,12 @@ impl EpsilonSchedule {
 
     /// Epsilon after `episodes` finished episodes and `steps` environment steps.
     pub fn epsilon(&self, episodes: u64, steps: u64) -> f64 {
-        self.epsilon_from(self.start, episodes, steps)
+        self.epsilon_from(self.start, self.end, episodes, steps)
     }
 
-    /// The schedule's epsilon with `start` in place of [`Self::start`].
-    fn epsilon_from(&self, start: f64, episodes: u64, steps: u64) -> f64 {
+    /// The schedule's epsilon with `start` and `end` in place of
+    /// [`Self::start`] and [`Self::end`].
+    fn epsilon_from(&self, start: f64, end: f64, episodes: u64, steps: u64) -> f64 {
         let n = match self.unit {
             DecayUnit::Episode => episodes,
             DecayUnit::Step => steps,
@@ -169,14 +176,14 @@ impl EpsilonSchedule {
         match self.kind {
             DecayKind::Exponential => {
                 let e = start * self.decay.powf(n as f64);
-                e.max(self.end)
+                e.max(end)
             }
             DecayKind::Linear => {
                 if self.duration == 0 {
-                    return self.end;
+                    return end;
                 }
                 let frac = (n as f64 / self.duration as f64).min(1.0);
-                start + (self.end - start) * frac
+                start + (end - start) * frac
             }
         }
     }

@@ -344,7 +344,7 @@ impl Trainer {
         self.agent.abandon_episode();
         let goals_so_far = self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
         if let Some(after) = self.cfg.agent.after_convergence {
-            self.agent.set_converged(match after.from_goals {
+            self.agent.set_switched(match after.from_goals {
                 Some(k) => goals_so_far >= k as usize,
                 None => has_converged(&self.records),
             });

@@ -324,7 +324,7 @@ fn after_convergence_switches_horizon_and_target_period() {
     assert!(stored(&a).iter().all(|t| t.5 <= 2), "before: 2-step returns");
     assert_eq!(a.learner.adam.config().learning_rate, 1e-4);
     assert_eq!(a.epsilon(), 0.05, "0.5^6 is below exploration.end");
-    a.set_converged(true);
+    a.set_switched(true);
     assert_eq!(a.learner.adam.config().learning_rate, 5e-5);
     assert_eq!(a.epsilon(), 0.5f64.powi(6), "the schedule goes on decaying to the new floor");
     episode(&mut a, 10);
@@ -343,7 +343,7 @@ fn after_convergence_switches_horizon_and_target_period() {
     assert_eq!(a.counters().learn_steps, 12);
     // Without after_convergence the switch changes nothing.
     let mut plain = Agent::new(AgentConfig { after_convergence: None, ..cfg.clone() }, 1, 2).unwrap();
-    plain.set_converged(true);
+    plain.set_switched(true);
     episode(&mut plain, 0);
     assert!(stored(&plain).iter().all(|t| t.5 <= 2));
     for (bad, field) in [

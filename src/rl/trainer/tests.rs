@@ -567,19 +567,19 @@ fn after_convergence_takes_over_and_survives_a_resume() {
     cfg.trainer.eval_every = 0;
     let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
     t.run(&mut small_env(), 20, &mut |_| Ok(()), None).unwrap();
-    assert!(!has_converged(t.records()) && !t.agent.converged(), "the small task has not converged by itself");
+    assert!(!has_converged(t.records()) && !t.agent.switched(), "the small task has not converged by itself");
     // As if episodes 0-17 had reached the goal: 18 of the first 20.
     for r in &mut t.records[..18] {
         r.outcome = Outcome::Goal;
     }
     assert!(has_converged(t.records()));
-    assert!(!t.agent.converged(), "the switch happens at the next episode's start");
+    assert!(!t.agent.switched(), "the switch happens at the next episode's start");
     let dir = temp_dir("after_convergence");
     let ck = dir.join("checkpoint");
     t.save_checkpoint(&ck).unwrap();
     let mut straight = t.clone();
     straight.run(&mut small_env(), 24, &mut |_| Ok(()), None).unwrap();
-    assert!(straight.agent.converged());
+    assert!(straight.agent.switched());
     assert_eq!(straight.agent.epsilon(), 0.02, "after_convergence.epsilon_end, not exploration.end");
     let longest = straight.agent.replay.store_mut().horizons.iter().copied().max().unwrap();
     assert_eq!(longest, 5, "5-step transitions after the switch");
@@ -607,11 +607,11 @@ fn after_convergence_can_switch_at_a_goal_count() {
         r.outcome = outcome;
     }
     t.run(&mut small_env(), 4, &mut |_| Ok(()), None).unwrap();
-    assert!(!t.agent.converged(), "one goal before episode 3");
+    assert!(!t.agent.switched(), "one goal before episode 3");
     for r in &mut t.records {
         r.outcome = Outcome::Goal;
     }
     t.run(&mut small_env(), 5, &mut |_| Ok(()), None).unwrap();
-    assert!(t.agent.converged(), "four goals before episode 4, not converged by the README's definition");
+    assert!(t.agent.switched(), "four goals before episode 4, not converged by the README's definition");
     assert!(!has_converged(t.records()));
 }
