@@ -37,12 +37,13 @@ agent:
   target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
   n_step: 3                    # NOT THE PAPER'S (1): 3-step returns (Hessel et al. 2018)
   double_dqn: false            # the paper has none
-  after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above once 18 of 20 training
-                               #   episodes in a row reached the goal (the README's convergence); also learning_rate,
-                               #   gradient_steps, epsilon_end (for exploration.end) and from_goals (switch at the
-                               #   run's k-th goal instead); null: none, the paper's
+  after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above from the episode after
+                               #   the run's first goal on (from_goals); also learning_rate, gradient_steps and
+                               #   epsilon_end (for exploration.end); null: none, the paper's
     n_step: 5                  #   5-step returns from then on ...
     target_update_every: 500   #   ... and a target copy every 500 learning steps: fewer dips after converging
+    from_goals: 1              #   switch after the run's 1st goal; null: once 18 of 20 episodes in a row reached
+                               #   the goal (the README's convergence, the shipped switch of session 15)
   replay:
     capacity: 100000           # NOT THE PAPER'S (Table II: 10000, about 30 episodes): no forgetting
     alpha: 0.6                 # Schaul et al. 2016, proportional variant

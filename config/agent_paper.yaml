@@ -34,8 +34,9 @@ agent:
   target_tau: 1.0              # hard copies
   n_step: 1                    # one-step Q-learning
   double_dqn: false            # the paper has none
-  after_convergence: null      # {n_step, target_update_every, learning_rate, epsilon_end}: values that replace the ones above (epsilon_end: exploration.end) once
-                               #   18 of 20 training episodes in a row reached the goal (not in the paper, README)
+  after_convergence: null      # {n_step, target_update_every, learning_rate, gradient_steps, epsilon_end, from_goals}: values that
+                               #   replace the ones above (epsilon_end: exploration.end) after the run's from_goals-th goal, or
+                               #   once 18 of 20 training episodes in a row reached the goal (not in the paper, README)
   replay:
     capacity: 10000            # Table II
     alpha: 0.6                 # Schaul et al. 2016, proportional variant

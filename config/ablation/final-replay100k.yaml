@@ -11,5 +11,6 @@ agent:
   after_convergence:
     n_step: 5
     target_update_every: 500
+    from_goals: 1
 reward:
   goal: 1000.0

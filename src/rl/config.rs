@@ -184,9 +184,10 @@ mod tests {
         assert_eq!(cfg.resolved().reward.kind, Some(RewardKind::Paper));
     }
 
-    /// The shipped configuration is the paper's plus exactly the five
-    /// changes the README lists under "Where we differ from the paper", and
-    /// the ablation row `final` is the same configuration.
+    /// The shipped configuration is the paper's plus exactly the six
+    /// changes the README lists under "Where we differ from the paper"; the
+    /// ablation row `final` and the screening row whose runs the README's
+    /// results reuse (`final+..._from_goals1`) are the same configuration.
     #[test]
     fn shipped_config_is_the_paper_plus_six_named_changes() {
         use crate::rl::schedule::DecayUnit;
@@ -200,9 +201,21 @@ mod tests {
         want.agent.replay.capacity = 100_000;
         want.reward.goal = 1000.0;
         want.agent.after_convergence =
-            Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(500), ..Default::default() });
+            Some(crate::rl::AfterConvergence {
+                n_step: Some(5),
+                target_update_every: Some(500),
+                from_goals: Some(1),
+                ..Default::default()
+            });
         assert_eq!(cfg, want);
         let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
+        assert_eq!(row, want);
+        let screened = "../../config/ablation/screening/final+after_convergence_n_step5_target500_from_goals1.yaml";
+        let row = RlConfig::from_yaml_str(
+            include_str!("../../config/ablation/screening/final+after_convergence_n_step5_target500_from_goals1.yaml"),
+            Path::new(screened),
+        )
+        .unwrap();
         assert_eq!(row, want);
         let paper = RlConfig::from_yaml_str(include_str!("../../config/ablation/paper.yaml"), Path::new("paper.yaml")).unwrap();
         assert_eq!(paper, RlConfig::default());

@@ -1,0 +1,15 @@
+# Ablation row (scripts/ablation.sh): the shipped configuration with the after-convergence switch made at convergence (18 of 20 episodes in a row reached the goal) instead of after the first goal: the shipped configuration of session 15
+# Keys not given take the built-in defaults, the paper's literal reading (config/agent_paper.yaml).
+agent:
+  gamma: 0.99
+  n_step: 3
+  replay:
+    capacity: 100000
+  exploration:
+    unit: step
+    decay: 0.999
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
+reward:
+  goal: 1000.0
