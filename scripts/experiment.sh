@@ -106,6 +106,8 @@ for w in $worlds; do
   "$bin/pd_report" compare --out "$out/$w/compare" "${runs[@]}" > /dev/null
   all+=("${runs[@]}")
 done
+# Fig. 16 (steps per world) needs every world's runs in one figure.
+"$bin/pd_report" compare --out "$out/compare" "${all[@]}" > /dev/null
 "$bin/pd_report" table --out "$out/results.md" "${all[@]}" > /dev/null
 echo "experiment: $(echo "$plan" | wc -l) runs ($jobs at a time) in ${t_train} s of training, $((SECONDS - t_start)) s with figures and tables (runs kept from before count as 0 s)"
-echo "experiment: figures in $out/WORLD/compare, tables in $out/results.md"
+echo "experiment: figures in $out/WORLD/compare and $out/compare (every world: steps.png), tables in $out/results.md"

@@ -53,6 +53,25 @@ mod tests {
         }
     }
 
+    /// A legend keeps its spacing while it fits and packs its rows closer
+    /// (down to the text's height) when it would run off the figure.
+    #[test]
+    fn legend_rows_fit_the_panel() {
+        let wanted = style::legend_row_spacing(800, 5);
+        assert_eq!(wanted, (style::LEGEND_PX as i32 * 3) / 2 + 4);
+        assert_eq!(style::legend_row_spacing(800, 1), wanted);
+        for n in [10, 24, 30] {
+            let row = style::legend_row_spacing(800, n);
+            let last = style::LEGEND_TOP + (n as i32 - 1) * row + style::LEGEND_PX as i32 / 2;
+            assert!(last <= 800, "{n} entries: the last row ends at {last} px of 800");
+            assert!(row >= style::LEGEND_PX as i32 + 2 && row <= wanted, "{n} entries: spacing {row}");
+        }
+        // 24 entries (the paths figure of the full comparison) no longer fit at the full spacing.
+        assert!(style::legend_row_spacing(800, 24) < wanted);
+        // Too many to fit at all: rows stay legible, as close as the text allows.
+        assert_eq!(style::legend_row_spacing(800, 200), style::LEGEND_PX as i32 + 2);
+    }
+
     #[test]
     fn tick_text() {
         assert_eq!(style::tick(&20.0), "20");

@@ -72,6 +72,25 @@ pub(crate) enum Swatch {
 
 /// Draws the legend as a column of entries at the top of `area` (a panel
 /// beside the chart, so it never hides data).
+/// Centre of the first legend row, in pixels from the panel's top.
+pub(crate) const LEGEND_TOP: i32 = 70;
+
+/// Pixels between legend rows: one and a half lines of legend text, or
+/// less when that many rows would run off a panel `height` pixels tall
+/// (a paths figure of 10 seeds x 2 algorithms has 24 entries), but never
+/// closer than the text itself.
+pub(crate) fn legend_row_spacing(height: u32, entries: usize) -> i32 {
+    let text = LEGEND_PX as i32;
+    let wanted = (text * 3) / 2 + 4;
+    if entries < 2 {
+        return wanted;
+    }
+    // The last row's text must end above the bottom edge.
+    let room = height as i32 - LEGEND_TOP - text;
+    let fits = room / (entries as i32 - 1);
+    wanted.min(fits).max(text + 2)
+}
+
 pub(crate) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     entries: &[(Swatch, String)],
@@ -81,11 +100,11 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
     let font = TextStyle::from((FONT, LEGEND_PX).into_font())
         .color(&BLACK)
         .pos(Pos::new(HPos::Left, VPos::Center));
-    let row = (LEGEND_PX as i32 * 3) / 2 + 4;
+    let row = legend_row_spacing(area.dim_in_pixel().1, entries.len());
     let x0 = 10;
     let x1 = 52;
     for (k, (swatch, label)) in entries.iter().enumerate() {
-        let y = 70 + k as i32 * row;
+        let y = LEGEND_TOP + k as i32 * row;
         match *swatch {
             Swatch::Line { color, width } => area
                 .draw(&PathElement::new(
