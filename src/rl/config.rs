@@ -210,10 +210,9 @@ mod tests {
         assert_eq!(cfg, want);
         let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
         assert_eq!(row, want);
-        let screened = "../../config/ablation/screening/final+after_convergence_n_step5_target500_from_goals1.yaml";
         let row = RlConfig::from_yaml_str(
             include_str!("../../config/ablation/screening/final+after_convergence_n_step5_target500_from_goals1.yaml"),
-            Path::new(screened),
+            Path::new("final+after_convergence_n_step5_target500_from_goals1.yaml"),
         )
         .unwrap();
         assert_eq!(row, want);

@@ -70,8 +70,6 @@ pub(crate) enum Swatch {
     Square { color: RGBAColor },
 }
 
-/// Draws the legend as a column of entries at the top of `area` (a panel
-/// beside the chart, so it never hides data).
 /// Centre of the first legend row, in pixels from the panel's top.
 pub(crate) const LEGEND_TOP: i32 = 70;
 
@@ -91,6 +89,8 @@ pub(crate) fn legend_row_spacing(height: u32, entries: usize) -> i32 {
     wanted.min(fits).max(text + 2)
 }
 
+/// Draws the legend as a column of entries at the top of `area` (a panel
+/// beside the chart, so it never hides data).
 pub(crate) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     entries: &[(Swatch, String)],
