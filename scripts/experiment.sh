@@ -12,10 +12,11 @@
 #                              [--sim-seed-offset K (the simulator's seed, i.e. the laser noise, is S + K
 #                               instead of S; another noise draw for the same learner seeds; not with --ros)]
 #
-# Output: DIR/WORLD/ALGORITHM_seedS/ (run directories), DIR/WORLD/compare/
-# (figures + table.md per world), DIR/results.md (all worlds). Runs that
-# already have a summary.json are kept, so an interrupted experiment
-# continues where it stopped (a half-finished run is started again).
+# Output: DIR/WORLD/ALGORITHM_seedS/ (run directories), DIR/compare/
+# (each world's figures, steps.png over all worlds, table.md), DIR/results.md
+# (all worlds). Runs that already have a summary.json are kept, so an
+# interrupted experiment continues where it stopped (a half-finished run is
+# started again).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="$here/runs/experiment"
@@ -102,12 +103,10 @@ t_train=$((SECONDS - t_start))
 
 all=()
 for w in $worlds; do
-  runs=("$out/$w"/*_seed*/)
-  "$bin/pd_report" compare --out "$out/$w/compare" "${runs[@]}" > /dev/null
-  all+=("${runs[@]}")
+  all+=("$out/$w"/*_seed*/)
 done
-# Fig. 16 (steps per world) needs every world's runs in one figure.
+# One comparison over every run: each world's figures and Fig. 16 (steps.png), all worlds in one.
 "$bin/pd_report" compare --out "$out/compare" "${all[@]}" > /dev/null
 "$bin/pd_report" table --out "$out/results.md" "${all[@]}" > /dev/null
 echo "experiment: $(echo "$plan" | wc -l) runs ($jobs at a time) in ${t_train} s of training, $((SECONDS - t_start)) s with figures and tables (runs kept from before count as 0 s)"
-echo "experiment: figures in $out/WORLD/compare and $out/compare (every world: steps.png), tables in $out/results.md"
+echo "experiment: figures in $out/compare, tables in $out/results.md"

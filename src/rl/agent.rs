@@ -145,9 +145,10 @@ pub struct AgentConfig {
     /// Epsilon-greedy schedule.
     pub exploration: EpsilonSchedule,
     /// Values that replace `n_step`, `target_update_every` and others once
-    /// the training run has converged (default `null`: none, the paper's;
-    /// `config/agent.yaml` sets 5-step returns and a 500-step target period).
-    /// README, "Where we differ from the paper".
+    /// the training run has converged, or after its `from_goals`-th goal
+    /// (default `null`: none, the paper's; `config/agent.yaml` sets 5-step
+    /// returns and a 500-step target period after the first goal). README,
+    /// "Where we differ from the paper".
     pub after_convergence: Option<AfterConvergence>,
 }
 
