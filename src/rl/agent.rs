@@ -684,6 +684,49 @@ impl Agent {
                 got: next_state.len(),
             });
         }
+        self.store(state, action, reward, next_state, terminal)?;
+        self.counters.env_steps += 1;
+        Ok(())
+    }
+
+    /// Stores a transition the environment did not make: a step of a
+    /// hindsight episode (`trainer.hindsight_until_goals`), the same step
+    /// with another goal. Like [`Self::observe`], but no counter moves (the
+    /// exploration and learning schedules count real steps only). Store a
+    /// whole hindsight episode between two real ones and end it with
+    /// [`Self::end_hindsight_episode`].
+    pub fn observe_hindsight(
+        &mut self,
+        state: &[f32],
+        action: usize,
+        reward: f32,
+        next_state: &[f32],
+        terminal: bool,
+    ) -> Result<(), RlError> {
+        if action >= self.shape().actions {
+            return Err(RlError::Action {
+                action,
+                n_actions: self.shape().actions,
+            });
+        }
+        if !reward.is_finite() {
+            return Err(RlError::config("hindsight reward", reward, "must be finite"));
+        }
+        self.check_state(state)?;
+        self.check_state(next_state)?;
+        self.store(state, action, reward, next_state, terminal)
+    }
+
+    /// Ends a hindsight episode: stores its pending n-step transitions
+    /// (bootstrapped, as at a timeout); no episode is counted.
+    pub fn end_hindsight_episode(&mut self) -> Result<(), RlError> {
+        match self.nstep.as_mut() {
+            Some(q) => q.flush(&mut self.replay, self.cfg.gamma, false),
+            None => Ok(()),
+        }
+    }
+
+    fn store(&mut self, state: &[f32], action: usize, reward: f32, next_state: &[f32], terminal: bool) -> Result<(), RlError> {
         match self.nstep.as_mut() {
             None => self.replay.push(&Transition::one_step(state, action, reward, next_state, terminal))?,
             Some(q) => {
@@ -695,7 +738,6 @@ impl Agent {
                 }
             }
         }
-        self.counters.env_steps += 1;
         Ok(())
     }
 

@@ -72,6 +72,13 @@ impl RlConfig {
         self.state.validate()?;
         self.reward.validate()?;
         self.actions.validate()?;
+        if self.trainer.hindsight_until_goals.is_some() && self.reward.shaping != super::reward::Shaping::None {
+            return Err(RlError::config(
+                "trainer.hindsight_until_goals",
+                self.trainer.hindsight_until_goals.unwrap_or(0),
+                "cannot go with reward.shaping (its potential is the task goal's, not a hindsight goal's)",
+            ));
+        }
         self.trainer.validate()
     }
 
@@ -124,7 +131,28 @@ pub struct TrainerConfig {
     /// training episodes have reached the goal (default `null`: for the
     /// whole run), so that the rest of the run starts where the task does.
     pub start_yaw_until_goals: Option<u32>,
+    /// Hindsight relabelling (Andrychowicz et al. 2017, HER, the "final"
+    /// strategy): until this many training episodes have reached the goal,
+    /// each training episode that did not is stored a second time as if the
+    /// goal had been where it ended (a timeout: its last position; a
+    /// collision: where it was [`HINDSIGHT_COLLISION_BACK`] steps before),
+    /// with Eq. 5 computed for that goal and cut at its first step within
+    /// `c_d` of it (default `null`: never, the paper's). Against the
+    /// heading-reward trap before the first goal (README, "What the trap
+    /// is"): the buffer holds goal rewards before the task's goal is found.
+    /// Not with `reward.shaping: geodesic` (its potential is the task goal's).
+    pub hindsight_until_goals: Option<u32>,
+    /// Relabel ([`Self::hindsight_until_goals`]) only once this many
+    /// training episodes in a row have missed the goal (default `0`: from
+    /// the first episode on). A rescue for runs caught in the trap that
+    /// leaves runs which find the goal sooner as they are.
+    pub hindsight_after_misses: u32,
 }
+
+/// Steps back from a collision to the goal of its hindsight episode
+/// ([`TrainerConfig::hindsight_until_goals`]): 10 control steps, 0.3 m at
+/// 0.15 m/s, so the relabelled episode ends clear of what it hit.
+pub const HINDSIGHT_COLLISION_BACK: usize = 10;
 
 impl Default for TrainerConfig {
     fn default() -> Self {
@@ -136,6 +164,8 @@ impl Default for TrainerConfig {
             keep_within: 0.0,
             start_yaw_spread: 0.0,
             start_yaw_until_goals: None,
+            hindsight_until_goals: None,
+            hindsight_after_misses: 0,
         }
     }
 }

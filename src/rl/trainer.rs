@@ -4,8 +4,8 @@
 //! the end; resume from a checkpoint; greedy evaluation.
 
 use super::agent::Agent;
-use super::config::RlConfig;
-use super::env::RobotEnv;
+use super::config::{RlConfig, HINDSIGHT_COLLISION_BACK};
+use super::env::{Observation, RobotEnv};
 use super::outcome::Outcome;
 use super::record::{episodes_since_goal, fewest_goal_steps, has_converged, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 use super::checkpoint::{Restored, Saved};
@@ -359,6 +359,14 @@ impl Trainer {
         }
         let obs = env.reset(start, goal)?;
         self.logic.observe(&obs, goal, &mut self.state)?;
+        // The observations and actions a hindsight episode replays.
+        let hindsight = self.cfg.trainer.hindsight_until_goals.is_some_and(|n| goals_so_far < n as usize)
+            && episodes_since_goal(&self.records) >= self.cfg.trainer.hindsight_after_misses;
+        let mut trace: Vec<Observation> = Vec::new();
+        let mut taken: Vec<usize> = Vec::new();
+        if hindsight {
+            trace.push(obs.clone());
+        }
         let mut pose = obs.pose;
         let mut phi = self.potential(&pose)?;
         let (mut steps, mut ret, mut path_len) = (0u32, 0.0f64, 0.0f64);
@@ -383,6 +391,10 @@ impl Trainer {
             let obs = env.finish_step()?;
             let f = self.logic.observe(&obs, goal, &mut self.next_state)?;
             let j = self.logic.judge(&f, obs.collided);
+            if hindsight {
+                trace.push(obs.clone());
+                taken.push(a);
+            }
             // Shaping: gamma * Phi(s') - Phi(s), Phi = 0 in terminal states.
             let next_phi = if j.terminal.is_some() { 0.0 } else { self.potential(&obs.pose)? };
             let shaped = self.cfg.agent.gamma * next_phi - phi;
@@ -403,6 +415,9 @@ impl Trainer {
             }
         }
         self.agent.end_episode()?;
+        if hindsight {
+            self.store_hindsight(&trace, &taken, outcome)?;
+        }
         let wall = t0.elapsed().as_secs_f64();
         let rec = EpisodeRecord {
             episode: self.records.len() as u32,
@@ -421,6 +436,39 @@ impl Trainer {
             self.agent.restart_exploration();
         }
         Ok(Some(rec))
+    }
+
+    /// Stores a training episode that missed the goal again, as if the goal
+    /// had been where it ended ([`TrainerConfig::hindsight_until_goals`](super::TrainerConfig::hindsight_until_goals)):
+    /// `trace` holds its observations from the reset on, `taken` its
+    /// actions. The states and Eq. 5 are those of the new goal; the episode
+    /// ends at its first step within `c_d` of it.
+    fn store_hindsight(&mut self, trace: &[Observation], taken: &[usize], outcome: Outcome) -> Result<(), RlError> {
+        let end = match outcome {
+            Outcome::Goal => return Ok(()),
+            Outcome::Collision => trace.len().checked_sub(1 + HINDSIGHT_COLLISION_BACK),
+            Outcome::Timeout => trace.len().checked_sub(1),
+        };
+        let Some(end) = end.filter(|&e| e > 0) else {
+            return Ok(());
+        };
+        let goal = [trace[end].pose.x, trace[end].pose.y];
+        if dist(&trace[0].pose, &trace[end].pose) < self.cfg.reward.goal_distance {
+            return Ok(());
+        }
+        let scale = self.logic.learning_scale();
+        self.logic.observe(&trace[0], goal, &mut self.state)?;
+        for (obs, &a) in trace[1..=end].iter().zip(taken) {
+            let f = self.logic.observe(obs, goal, &mut self.next_state)?;
+            let j = self.logic.judge(&f, obs.collided);
+            let terminal = j.terminal.is_some();
+            self.agent.observe_hindsight(&self.state, a, (j.reward * scale) as f32, &self.next_state, terminal)?;
+            std::mem::swap(&mut self.state, &mut self.next_state);
+            if terminal {
+                break;
+            }
+        }
+        self.agent.end_hindsight_episode()
     }
 
     /// Greedy run of the task (epsilon 0, nothing stored or learned, the

@@ -615,3 +615,68 @@ fn after_convergence_can_switch_at_a_goal_count() {
     assert!(t.agent.switched(), "four goals before episode 4, not converged by the README's definition");
     assert!(!has_converged(t.records()));
 }
+
+/// `trainer.hindsight_until_goals`: an episode that missed the goal is
+/// stored again with the goal where it ended (a timeout) or 10 steps before
+/// its end (a collision), Eq. 5 for that goal, cut at the first step within
+/// `c_d`; no counter moves.
+#[test]
+fn hindsight_stores_a_missed_episode_again_with_the_goal_where_it_ended() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.agent.n_step = 1;
+    cfg.trainer.hindsight_until_goals = Some(1);
+    let mut t = Trainer::new(cfg, small_task()).unwrap();
+    // 20 steps straight on from the task's start: 0.6 m along its heading.
+    let mut env = small_env();
+    let mut trace = vec![env.reset(small_task().start, small_task().goal).unwrap()];
+    for _ in 0..20 {
+        trace.push(env.step(0.15, 0.0).unwrap());
+    }
+    let taken = vec![2; 20];
+    let scale = t.config().reward.scale as f32;
+    let dim = t.logic.state_dim();
+    let stored = |t: &Trainer| -> Vec<(f32, u8, f32)> {
+        let s = t.agent().replay().store();
+        // (reward, terminal, goal distance of s' in metres)
+        (0..s.len()).map(|i| (s.rewards[i], s.terminals[i], s.next_states[(i + 1) * dim - 2] * 5.0)).collect()
+    };
+    t.store_hindsight(&trace, &taken, Outcome::Goal).unwrap();
+    assert!(t.agent().replay().is_empty(), "a goal is not relabelled");
+    // Timeout: the goal is the last position, 0.6 m ahead; within c_d = 0.2 m
+    // after 14 steps of 0.03 m.
+    t.store_hindsight(&trace, &taken, Outcome::Timeout).unwrap();
+    let r = stored(&t);
+    assert_eq!(r.len(), 14, "{r:?}");
+    assert!(r[..13].iter().all(|&(rw, term, _)| rw == scale * 1.0 && term == 0), "heading +C, goal ahead: {r:?}");
+    let goal = t.config().reward.goal as f32;
+    assert_eq!(r[13].0, scale * (goal + 1.0), "r_goal + C");
+    assert_eq!(r[13].1, 1);
+    assert!((r[13].2 - 0.18).abs() < 1e-3, "s' is 0.18 m from the new goal: {}", r[13].2);
+    assert_eq!(t.agent().counters().env_steps, 0, "relabelled steps are not environment steps");
+    // Collision: the goal is 10 steps before the end, 0.3 m ahead: 4 steps.
+    t.store_hindsight(&trace, &taken, Outcome::Collision).unwrap();
+    assert_eq!(stored(&t).len(), 14 + 4);
+    // An episode that ends where it started (within c_d) adds nothing.
+    t.store_hindsight(&trace[..6], &taken[..5], Outcome::Timeout).unwrap();
+    assert_eq!(stored(&t).len(), 18);
+}
+
+#[test]
+fn hindsight_ends_after_the_goals_asked_for() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.trainer.hindsight_until_goals = Some(1);
+    let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
+    t.run(&mut small_env(), 3, &mut |_| Ok(()), None).unwrap();
+    assert!(t.records().iter().all(|r| r.outcome != Outcome::Goal), "the small task takes longer to learn");
+    let steps = |t: &Trainer| t.records().iter().map(|r| u64::from(r.steps)).sum::<u64>();
+    assert_eq!(t.agent().counters().env_steps, steps(&t));
+    assert!(t.agent().replay().len() as u64 > steps(&t), "hindsight episodes stored too");
+    t.records[0].outcome = Outcome::Goal; // as if episode 0 had reached the goal
+    let before = t.agent().replay().len() as u64 - steps(&t);
+    t.run(&mut small_env(), 4, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(t.agent().replay().len() as u64 - steps(&t), before, "after the first goal: real steps only");
+    // Not with geodesic shaping, whose potential is the task goal's.
+    cfg.reward.shaping = Shaping::Geodesic;
+    let e = Trainer::new(cfg, small_task()).unwrap_err().to_string();
+    assert!(e.contains("trainer.hindsight_until_goals") && e.contains("reward.shaping"), "{e}");
+}
