@@ -1,7 +1,7 @@
 # Learner configuration (src/rl), what train.launch, the train_*.launch files,
 # pd_train_sim and scripts/experiment.sh use unless given another file.
 # Unknown keys are errors. A missing key takes its built-in default, which is
-# the paper's protocol read literally (config/agent_paper.yaml); the six
+# the paper's protocol read literally (config/agent_paper.yaml); the seven
 # values marked "NOT THE PAPER'S" below differ from it, for the reasons and
 # measurements in the README ("Where we differ from the paper"): the paper's
 # value is in each comment, and `config:=.../agent_paper.yaml` (launch files)
@@ -104,3 +104,9 @@ trainer:
                                # paper's fixed start; evaluations always start there; not in the paper, README)
   start_yaw_until_goals: null  # draw start headings only until this many training episodes reached the goal
                                # (null: the whole run)
+  hindsight_until_goals: 1     # NOT THE PAPER'S (none): a rescue from the heading-reward trap before the first
+  hindsight_after_misses: 100  #   goal (README, "What the trap is"): once 100 training episodes in a row missed
+                               #   the goal, and until 1 reached it, each missed episode is stored a second time
+                               #   as if the goal had been where it ended (hindsight relabelling, Andrychowicz et
+                               #   al. 2017, "final"); a run that finds its goal sooner is untouched.
+                               #   hindsight_until_goals: null: never (the paper's)

@@ -95,3 +95,5 @@ trainer:
                                # paper's fixed start; evaluations always start there; not in the paper, README)
   start_yaw_until_goals: null  # draw start headings only until this many training episodes reached the goal
                                # (null: the whole run)
+  hindsight_until_goals: null  # missed episodes stored again with the goal where they ended (HER, Andrychowicz
+  hindsight_after_misses: 0    #   et al. 2017) until this many goals, once this many misses in a row; null: never

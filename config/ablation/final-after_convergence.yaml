@@ -10,3 +10,6 @@ agent:
     decay: 0.999
 reward:
   goal: 1000.0
+trainer:
+  hindsight_until_goals: 1
+  hindsight_after_misses: 100

@@ -14,3 +14,6 @@ agent:
     from_goals: 1
 reward:
   goal: 1000.0
+trainer:
+  hindsight_until_goals: 1
+  hindsight_after_misses: 100

@@ -13,3 +13,6 @@ agent:
     target_update_every: 500
 reward:
   goal: 1000.0
+trainer:
+  hindsight_until_goals: 1
+  hindsight_after_misses: 100

@@ -219,7 +219,7 @@ mod tests {
     /// ablation row `final` and the screening row whose runs the README's
     /// results reuse (`final+..._from_goals1`) are the same configuration.
     #[test]
-    fn shipped_config_is_the_paper_plus_six_named_changes() {
+    fn shipped_config_is_the_paper_plus_seven_named_changes() {
         use crate::rl::schedule::DecayUnit;
         let text = include_str!("../../config/agent.yaml");
         let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent.yaml")).unwrap();
@@ -237,12 +237,14 @@ mod tests {
                 from_goals: Some(1),
                 ..Default::default()
             });
+        want.trainer.hindsight_until_goals = Some(1);
+        want.trainer.hindsight_after_misses = 100;
         assert_eq!(cfg, want);
         let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
         assert_eq!(row, want);
         let row = RlConfig::from_yaml_str(
-            include_str!("../../config/ablation/screening/final+after_convergence_n_step5_target500_from_goals1.yaml"),
-            Path::new("final+after_convergence_n_step5_target500_from_goals1.yaml"),
+            include_str!("../../config/ablation/screening/final+hindsight1_after100.yaml"),
+            Path::new("final+hindsight1_after100.yaml"),
         )
         .unwrap();
         assert_eq!(row, want);

@@ -108,8 +108,10 @@ pub fn trap_warning(since_goal: u32) -> Option<String> {
         format!(
             "no goal in the last {since_goal} training episodes: the agent may be caught in the heading-reward \
              trap (Eq. 5 pays +C for any heading within 90 degrees of the goal, so it can wander with the goal \
-             ahead until it first reaches it; README, \"What the trap is\"); the run goes on and may still \
-             leave it, or train again with another seed"
+             ahead until it first reaches it; README, \"What the trap is\"); the run goes on (with \
+             trainer.hindsight_until_goals set, as shipped, it also stores each missed episode relabelled \
+             with the goal where it ended, from trainer.hindsight_after_misses misses in a row on) and may \
+             still leave it, or train again with another seed"
         )
     })
 }

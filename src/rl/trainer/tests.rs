@@ -680,3 +680,27 @@ fn hindsight_ends_after_the_goals_asked_for() {
     let e = Trainer::new(cfg, small_task()).unwrap_err().to_string();
     assert!(e.contains("trainer.hindsight_until_goals") && e.contains("reward.shaping"), "{e}");
 }
+
+/// With `hindsight_after_misses`, a run is the run without hindsight,
+/// episode for episode and bit for bit, until that many episodes in a row
+/// have missed the goal: the rescue leaves runs that find the goal sooner
+/// as they are.
+#[test]
+fn hindsight_after_misses_leaves_the_run_alone_until_then() {
+    let plain = small_cfg(Algorithm::ProDueling);
+    let mut rescue = plain.clone();
+    rescue.trainer.hindsight_until_goals = Some(1);
+    rescue.trainer.hindsight_after_misses = 3;
+    let mut a = Trainer::new(plain, small_task()).unwrap();
+    let mut b = Trainer::new(rescue, small_task()).unwrap();
+    a.run(&mut small_env(), 3, &mut |_| Ok(()), None).unwrap();
+    b.run(&mut small_env(), 3, &mut |_| Ok(()), None).unwrap();
+    assert!(a.records().iter().all(|r| r.outcome != Outcome::Goal));
+    assert_eq!(strip(a.records()), strip(b.records()));
+    assert_same_agent(a.agent(), b.agent());
+    // The 4th episode follows 3 misses: relabelled from then on.
+    a.run(&mut small_env(), 4, &mut |_| Ok(()), None).unwrap();
+    b.run(&mut small_env(), 4, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(a.agent().counters(), b.agent().counters());
+    assert!(b.agent().replay().len() > a.agent().replay().len(), "the 4th missed episode stored twice");
+}

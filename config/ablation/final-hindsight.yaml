@@ -1,0 +1,16 @@
+# Ablation row (scripts/ablation.sh): the shipped configuration without the hindsight rescue (no relabelled episodes): the shipped configuration of session 16
+# Keys not given take the built-in defaults, the paper's literal reading (config/agent_paper.yaml).
+agent:
+  gamma: 0.99
+  n_step: 3
+  replay:
+    capacity: 100000
+  exploration:
+    unit: step
+    decay: 0.999
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
+    from_goals: 1
+reward:
+  goal: 1000.0
