@@ -665,25 +665,6 @@ impl Agent {
         next_state: &[f32],
         terminal: bool,
     ) -> Result<(), RlError> {
-        if action >= self.shape().actions {
-            return Err(RlError::Action {
-                action,
-                n_actions: self.shape().actions,
-            });
-        }
-        if !reward.is_finite() {
-            return Err(RlError::config("reward", reward, "must be finite"));
-        }
-        // Checked here, not only by the replay: the n-step queue copies the
-        // states before the replay sees them.
-        self.check_state(state)?;
-        if next_state.len() != self.shape().input {
-            return Err(RlError::Dimension {
-                what: "next state",
-                expected: self.shape().input,
-                got: next_state.len(),
-            });
-        }
         self.store(state, action, reward, next_state, terminal)?;
         self.counters.env_steps += 1;
         Ok(())
@@ -703,17 +684,6 @@ impl Agent {
         next_state: &[f32],
         terminal: bool,
     ) -> Result<(), RlError> {
-        if action >= self.shape().actions {
-            return Err(RlError::Action {
-                action,
-                n_actions: self.shape().actions,
-            });
-        }
-        if !reward.is_finite() {
-            return Err(RlError::config("hindsight reward", reward, "must be finite"));
-        }
-        self.check_state(state)?;
-        self.check_state(next_state)?;
         self.store(state, action, reward, next_state, terminal)
     }
 
@@ -726,7 +696,27 @@ impl Agent {
         }
     }
 
+    /// Checks a transition and hands it to the n-step queue or the replay.
     fn store(&mut self, state: &[f32], action: usize, reward: f32, next_state: &[f32], terminal: bool) -> Result<(), RlError> {
+        if action >= self.shape().actions {
+            return Err(RlError::Action {
+                action,
+                n_actions: self.shape().actions,
+            });
+        }
+        if !reward.is_finite() {
+            return Err(RlError::config("reward", reward, "must be finite"));
+        }
+        // Checked here, not only by the replay: the n-step queue copies the
+        // states before the replay sees them.
+        self.check_state(state)?;
+        if next_state.len() != self.shape().input {
+            return Err(RlError::Dimension {
+                what: "next state",
+                expected: self.shape().input,
+                got: next_state.len(),
+            });
+        }
         match self.nstep.as_mut() {
             None => self.replay.push(&Transition::one_step(state, action, reward, next_state, terminal))?,
             Some(q) => {
