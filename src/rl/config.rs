@@ -214,10 +214,10 @@ mod tests {
         assert_eq!(cfg.resolved().reward.kind, Some(RewardKind::Paper));
     }
 
-    /// The shipped configuration is the paper's plus exactly the six
+    /// The shipped configuration is the paper's plus exactly the seven
     /// changes the README lists under "Where we differ from the paper"; the
     /// ablation row `final` and the screening row whose runs the README's
-    /// results reuse (`final+..._from_goals1`) are the same configuration.
+    /// results reuse (`final+hindsight1_after100`) are the same configuration.
     #[test]
     fn shipped_config_is_the_paper_plus_seven_named_changes() {
         use crate::rl::schedule::DecayUnit;
