@@ -665,26 +665,9 @@ impl Agent {
         next_state: &[f32],
         terminal: bool,
     ) -> Result<(), RlError> {
-        self.store(state, action, reward, next_state, terminal)?;
+        self.observe_uncounted(state, action, reward, next_state, terminal)?;
         self.counters.env_steps += 1;
         Ok(())
-    }
-
-    /// Stores a transition the environment did not make: a step of a
-    /// hindsight episode (`trainer.hindsight_until_goals`), the same step
-    /// with another goal. Like [`Self::observe`], but no counter moves (the
-    /// exploration and learning schedules count real steps only). Store a
-    /// whole hindsight episode between two real ones and end it with
-    /// [`Self::end_hindsight_episode`].
-    pub fn observe_hindsight(
-        &mut self,
-        state: &[f32],
-        action: usize,
-        reward: f32,
-        next_state: &[f32],
-        terminal: bool,
-    ) -> Result<(), RlError> {
-        self.store(state, action, reward, next_state, terminal)
     }
 
     /// Ends a hindsight episode: stores its pending n-step transitions
@@ -696,8 +679,20 @@ impl Agent {
         }
     }
 
-    /// Checks a transition and hands it to the n-step queue or the replay.
-    fn store(&mut self, state: &[f32], action: usize, reward: f32, next_state: &[f32], terminal: bool) -> Result<(), RlError> {
+    /// Stores a transition as [`Self::observe`] does, but moves no counter:
+    /// for the steps the environment did not make, those of a hindsight
+    /// episode (`trainer.hindsight_until_goals`: the same steps with another
+    /// goal), so that the exploration and learning schedules count real
+    /// steps only. Store a whole hindsight episode between two real ones
+    /// and end it with [`Self::end_hindsight_episode`].
+    pub fn observe_uncounted(
+        &mut self,
+        state: &[f32],
+        action: usize,
+        reward: f32,
+        next_state: &[f32],
+        terminal: bool,
+    ) -> Result<(), RlError> {
         if action >= self.shape().actions {
             return Err(RlError::Action {
                 action,

@@ -462,7 +462,7 @@ impl Trainer {
             let f = self.logic.observe(obs, goal, &mut self.next_state)?;
             let j = self.logic.judge(&f, obs.collided);
             let terminal = j.terminal.is_some();
-            self.agent.observe_hindsight(&self.state, a, (j.reward * scale) as f32, &self.next_state, terminal)?;
+            self.agent.observe_uncounted(&self.state, a, (j.reward * scale) as f32, &self.next_state, terminal)?;
             std::mem::swap(&mut self.state, &mut self.next_state);
             if terminal {
                 break;
