@@ -671,7 +671,8 @@ impl Agent {
     }
 
     /// Ends a hindsight episode: stores its pending n-step transitions
-    /// (bootstrapped, as at a timeout); no episode is counted.
+    /// (bootstrapped, as at a timeout); no episode is counted
+    /// ([`Self::end_episode`] does this and counts one).
     pub fn end_hindsight_episode(&mut self) -> Result<(), RlError> {
         match self.nstep.as_mut() {
             Some(q) => q.flush(&mut self.replay, self.cfg.gamma, false),
@@ -785,9 +786,7 @@ impl Agent {
     /// pending (a timeout: they bootstrap from the last state) and advances a
     /// per-episode epsilon schedule.
     pub fn end_episode(&mut self) -> Result<(), RlError> {
-        if let Some(q) = self.nstep.as_mut() {
-            q.flush(&mut self.replay, self.cfg.gamma, false)?;
-        }
+        self.end_hindsight_episode()?;
         self.counters.episodes += 1;
         self.held = None;
         Ok(())

@@ -72,10 +72,11 @@ impl RlConfig {
         self.state.validate()?;
         self.reward.validate()?;
         self.actions.validate()?;
-        if self.trainer.hindsight_until_goals.is_some() && self.reward.shaping != super::reward::Shaping::None {
+        let shaped = self.reward.shaping != super::reward::Shaping::None;
+        if let Some(n) = self.trainer.hindsight_until_goals.filter(|_| shaped) {
             return Err(RlError::config(
                 "trainer.hindsight_until_goals",
-                self.trainer.hindsight_until_goals.unwrap_or(0),
+                n,
                 "cannot go with reward.shaping (its potential is the task goal's, not a hindsight goal's)",
             ));
         }

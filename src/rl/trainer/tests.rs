@@ -635,10 +635,11 @@ fn hindsight_stores_a_missed_episode_again_with_the_goal_where_it_ended() {
     let taken = vec![2; 20];
     let scale = t.config().reward.scale as f32;
     let dim = t.logic.state_dim();
+    let metres = t.config().state.distance_scale as f32;
     let stored = |t: &Trainer| -> Vec<(f32, u8, f32)> {
         let s = t.agent().replay().store();
-        // (reward, terminal, goal distance of s' in metres)
-        (0..s.len()).map(|i| (s.rewards[i], s.terminals[i], s.next_states[(i + 1) * dim - 2] * 5.0)).collect()
+        // (reward, terminal, goal distance of s' in metres: D_g is the state's second-last entry)
+        (0..s.len()).map(|i| (s.rewards[i], s.terminals[i], s.next_states[(i + 1) * dim - 2] * metres)).collect()
     };
     t.store_hindsight(&trace, &taken, Outcome::Goal).unwrap();
     assert!(t.agent().replay().is_empty(), "a goal is not relabelled");
