@@ -19,6 +19,7 @@
 
 use super::learner::{LearnStats, Learner, LearnerConfig, LossKind};
 use super::network::{AdamConfig, Aggregation, Head, NetworkShape, QNetwork, SingleScratch};
+use super::nstep::NStepQueue;
 use super::replay::{Batch, Replay, ReplayConfig, Transition};
 use super::reward::RewardKind;
 use super::schedule::EpsilonSchedule;
@@ -137,6 +138,13 @@ pub struct AgentConfig {
     /// `s_{t+n}` with `gamma^n` (Sutton 1988; Hessel et al. 2018 found n = 3
     /// best in Rainbow). Shorter at the end of an episode.
     pub n_step: usize,
+    /// Where an n-step return stops before its `n` steps (default `never`;
+    /// the paper has one-step returns): `exploratory` ends it before the
+    /// first later action that is not the greedy one of the online network,
+    /// and bootstraps there (Watkins's Q(lambda), Sutton and Barto 2018,
+    /// section 12.10), so that the targets are those of the greedy policy
+    /// and not of the epsilon-greedy one.
+    pub n_step_cut: NStepCut,
     /// Double-DQN targets (van Hasselt et al. 2016) (default: `false`; the
     /// paper has none).
     pub double_dqn: bool,
@@ -150,6 +158,17 @@ pub struct AgentConfig {
     /// returns and a 500-step target period after the first goal). README,
     /// "Where we differ from the paper".
     pub after_convergence: Option<AfterConvergence>,
+}
+
+/// `agent.n_step_cut`: where an n-step return may stop early.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NStepCut {
+    /// Always `n` steps (shorter only at the episode's end).
+    #[default]
+    Never,
+    /// Before the first later step whose action is not the greedy one.
+    Exploratory,
 }
 
 /// `agent.after_convergence`: what changes once a training run has
@@ -194,6 +213,7 @@ impl Default for AgentConfig {
             target_update_every: 1000,
             target_tau: 1.0,
             n_step: 1,
+            n_step_cut: NStepCut::Never,
             double_dqn: false,
             replay: ReplayConfig::default(),
             exploration: EpsilonSchedule::default(),
@@ -309,87 +329,6 @@ pub const MAX_N_STEP: usize = 32;
 
 /// Largest `agent.gradient_steps`.
 pub const MAX_GRADIENT_STEPS: u32 = 64;
-
-/// The steps of the current episode whose n-step transition is not complete
-/// yet, oldest first (a ring of at most `n` entries, allocated once).
-#[derive(Debug, Clone)]
-struct NStepQueue {
-    n: usize,
-    dim: usize,
-    states: Vec<f32>,
-    actions: Vec<usize>,
-    rewards: Vec<f32>,
-    head: usize,
-    len: usize,
-    /// The newest next state (the bootstrap state of every pending entry
-    /// when the episode is cut off by a timeout).
-    last_next: Vec<f32>,
-}
-
-impl NStepQueue {
-    fn new(n: usize, dim: usize) -> Self {
-        Self {
-            n,
-            dim,
-            states: vec![0.0; n * dim],
-            actions: vec![0; n],
-            rewards: vec![0.0; n],
-            head: 0,
-            len: 0,
-            last_next: vec![0.0; dim],
-        }
-    }
-
-    fn push(&mut self, state: &[f32], action: usize, reward: f32, next_state: &[f32]) {
-        let i = (self.head + self.len) % self.n;
-        self.states[i * self.dim..(i + 1) * self.dim].copy_from_slice(state);
-        self.actions[i] = action;
-        self.rewards[i] = reward;
-        self.len += 1;
-        self.last_next.copy_from_slice(next_state);
-    }
-
-    /// Stores the oldest pending step as a transition to `next` (the state
-    /// after the newest pending step) and drops it.
-    fn emit_front(&mut self, replay: &mut Replay, gamma: f64, next: &[f32], terminal: bool) -> Result<(), RlError> {
-        let mut ret = 0.0f64;
-        let mut discount = 1.0f64;
-        for k in 0..self.len {
-            ret += discount * self.rewards[(self.head + k) % self.n] as f64;
-            discount *= gamma;
-        }
-        let h = self.head;
-        replay.push(&Transition {
-            state: &self.states[h * self.dim..(h + 1) * self.dim],
-            action: self.actions[h],
-            reward: ret as f32,
-            next_state: next,
-            terminal,
-            horizon: self.len as u8,
-        })?;
-        self.head = (self.head + 1) % self.n;
-        self.len -= 1;
-        Ok(())
-    }
-
-    /// Stores every pending step (episode end).
-    fn flush(&mut self, replay: &mut Replay, gamma: f64, terminal: bool) -> Result<(), RlError> {
-        let next = std::mem::take(&mut self.last_next);
-        let r = (|| {
-            while self.len > 0 {
-                self.emit_front(replay, gamma, &next, terminal)?;
-            }
-            Ok(())
-        })();
-        self.last_next = next;
-        r
-    }
-
-    fn clear(&mut self) {
-        self.head = 0;
-        self.len = 0;
-    }
-}
 
 /// Counters that define where an agent is in its training.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -713,9 +652,15 @@ impl Agent {
                 got: next_state.len(),
             });
         }
+        let cut = self.cfg.n_step_cut == NStepCut::Exploratory
+            && self.nstep.as_ref().is_some_and(|q| q.len > 0)
+            && self.greedy(state)? != action;
         match self.nstep.as_mut() {
             None => self.replay.push(&Transition::one_step(state, action, reward, next_state, terminal))?,
             Some(q) => {
+                if cut {
+                    q.cut(&mut self.replay, self.cfg.gamma, state)?;
+                }
                 q.push(state, action, reward, next_state);
                 if terminal {
                     q.flush(&mut self.replay, self.cfg.gamma, true)?;

@@ -32,6 +32,7 @@ pub mod env;
 pub mod error;
 pub mod learner;
 pub mod network;
+mod nstep;
 pub mod outcome;
 pub mod policy;
 pub mod record;
@@ -47,7 +48,7 @@ pub mod trainer;
 pub(crate) mod test_env;
 
 pub use action::ActionConfig;
-pub use agent::{AfterConvergence, Agent, AgentConfig, Algorithm, Counters, RestartPoint};
+pub use agent::{AfterConvergence, Agent, AgentConfig, Algorithm, Counters, NStepCut, RestartPoint};
 pub use config::{RlConfig, TrainerConfig};
 pub use env::{Observation, RobotEnv};
 pub use error::{EnvError, RlError};
