@@ -36,10 +36,12 @@ agent:
   target_update_every: 1000    # learning steps between target-network copies
   target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
   n_step: 3                    # NOT THE PAPER'S (1): 3-step returns (Hessel et al. 2018)
+  n_step_cut: never            # never | exploratory: end each n-step return before the first later action that is
+                               #   not the greedy one (Watkins's Q(lambda)); not in the paper; measured, not shipped (README)
   double_dqn: false            # the paper has none
   after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above from the episode after
-                               #   the run's first goal on (from_goals); also learning_rate, gradient_steps and
-                               #   epsilon_end (for exploration.end); null: none, the paper's
+                               #   the run's first goal on (from_goals); also learning_rate, gradient_steps,
+                               #   epsilon_end (for exploration.end) and n_step_cut; null: none, the paper's
     n_step: 5                  #   5-step returns from then on ...
     target_update_every: 500   #   ... and a target copy every 500 learning steps: fewer dips after converging
     from_goals: 1              #   switch after the run's 1st goal; null: once 18 of 20 episodes in a row reached

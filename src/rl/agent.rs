@@ -193,6 +193,8 @@ pub struct AfterConvergence {
     /// `agent.exploration.end` from then on: the schedule goes on decaying
     /// to this floor instead (a larger value raises epsilon to it).
     pub epsilon_end: Option<f64>,
+    /// `agent.n_step_cut` from then on.
+    pub n_step_cut: Option<NStepCut>,
 }
 
 impl Default for AgentConfig {
@@ -652,7 +654,7 @@ impl Agent {
                 got: next_state.len(),
             });
         }
-        let cut = self.cfg.n_step_cut == NStepCut::Exploratory
+        let cut = self.after().n_step_cut.unwrap_or(self.cfg.n_step_cut) == NStepCut::Exploratory
             && self.nstep.as_ref().is_some_and(|q| q.len > 0)
             && self.greedy(state)? != action;
         match self.nstep.as_mut() {

@@ -174,6 +174,58 @@ fn n_step_returns_sum_discounted_rewards_and_shorten_at_the_end() {
 }
 
 #[test]
+fn n_step_cut_stops_returns_before_an_exploratory_action() {
+    let cfg = AgentConfig { n_step: 3, gamma: 0.5, n_step_cut: NStepCut::Exploratory, ..small(Algorithm::ProDueling) };
+    let mut a = Agent::new(cfg.clone(), 1, 2).unwrap();
+    // Five steps with rewards 1..=5 and a timeout; the action of step 2 is
+    // not the greedy one, every other is.
+    let actions: Vec<usize> = (0..5)
+        .map(|k| {
+            let g = a.greedy(&[k as f32]).unwrap();
+            if k == 2 { 1 - g } else { g }
+        })
+        .collect();
+    for (k, &act) in actions.iter().enumerate() {
+        a.observe(&[k as f32], act, (k + 1) as f32, &[(k + 1) as f32], false).unwrap();
+    }
+    a.end_episode().unwrap();
+    let (a0, a1, a2, a3, a4) = (actions[0] as u8, actions[1] as u8, actions[2] as u8, actions[3] as u8, actions[4] as u8);
+    assert_eq!(
+        stored(&a),
+        vec![
+            // Steps 0 and 1 stop at state 2, before the exploratory action.
+            (0.0, a0, 1.0 + 0.5 * 2.0, 2.0, 0, 2),
+            (1.0, a1, 2.0, 2.0, 0, 1),
+            // The exploratory step's own return is a full one.
+            (2.0, a2, 3.0 + 0.5 * 4.0 + 0.25 * 5.0, 5.0, 0, 3),
+            (3.0, a3, 4.0 + 0.5 * 5.0, 5.0, 0, 2),
+            (4.0, a4, 5.0, 5.0, 0, 1),
+        ]
+    );
+    // Without the cut the same steps give full returns.
+    let mut b = Agent::new(AgentConfig { n_step_cut: NStepCut::Never, ..cfg.clone() }, 1, 2).unwrap();
+    for (k, &act) in actions.iter().enumerate() {
+        b.observe(&[k as f32], act, (k + 1) as f32, &[(k + 1) as f32], false).unwrap();
+    }
+    b.end_episode().unwrap();
+    assert_eq!(stored(&b)[0], (0.0, a0, 1.0 + 0.5 * 2.0 + 0.25 * 3.0, 3.0, 0, 3));
+    // after_convergence.n_step_cut: full returns before the switch, cut after it.
+    let after = AfterConvergence { n_step_cut: Some(NStepCut::Exploratory), ..Default::default() };
+    let mut c = Agent::new(AgentConfig { n_step_cut: NStepCut::Never, after_convergence: Some(after), ..cfg }, 1, 2).unwrap();
+    for switched in [false, true] {
+        c.set_switched(switched);
+        for (k, &act) in actions.iter().enumerate() {
+            c.observe(&[k as f32], act, (k + 1) as f32, &[(k + 1) as f32], false).unwrap();
+        }
+        c.end_episode().unwrap();
+    }
+    let horizons: Vec<u8> = stored(&c).iter().map(|t| t.5).collect();
+    assert_eq!(horizons, [3, 3, 3, 2, 1, 2, 1, 3, 2, 1]);
+    assert_eq!(serde_yaml_ng::from_str::<NStepCut>("exploratory").unwrap(), NStepCut::Exploratory);
+    assert_eq!(AgentConfig::default().n_step_cut, NStepCut::Never);
+}
+
+#[test]
 fn one_step_is_n_step_one() {
     let mut a = Agent::new(small(Algorithm::Dqn), 1, 2).unwrap();
     a.observe(&[0.0], 1, 2.0, &[1.0], false).unwrap();
@@ -303,7 +355,7 @@ fn pro_dueling_learns_chain() {
 /// from the episode after the switch on, and nothing before it.
 #[test]
 fn after_convergence_switches_horizon_and_target_period() {
-    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01), from_goals: None };
+    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01), from_goals: None, n_step_cut: None };
     let exploration = EpsilonSchedule { unit: DecayUnit::Step, decay: 0.5, ..Default::default() };
     let cfg = AgentConfig {
         n_step: 2,
