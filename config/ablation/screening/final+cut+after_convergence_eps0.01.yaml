@@ -1,114 +1,25 @@
-# Learner configuration (src/rl), what train.launch, the train_*.launch files,
-# pd_train_sim and scripts/experiment.sh use unless given another file.
-# Unknown keys are errors. A missing key takes its built-in default, which is
-# the paper's protocol read literally (config/agent_paper.yaml); the seven
-# values marked "NOT THE PAPER'S" below differ from it, for the reasons and
-# measurements in the README ("Where we differ from the paper"): the paper's
-# value is in each comment, and `config:=.../agent_paper.yaml` (launch files)
-# or `--config config/agent_paper.yaml` (pd_train_sim, experiment.sh) restores
-# all of them at once.
-
+# Screening row of the README ("What we measured on the way", session 18): the
+# shipped configuration with the cut for the whole run and epsilon's floor
+# 0.01 from the run's first goal on. Seeds 1-10:
+#   bash scripts/experiment.sh --jobs 2 --algorithms pro_dueling \
+#     --config config/ablation/screening/final+cut+after_convergence_eps0.01.yaml --out DIR
+# Keys not given take the built-in defaults, the paper's literal reading.
 agent:
-  # dqn | pro_dueling | dueling | per
-  #   dqn:         plain head, uniform replay     (the paper's baseline)
-  #   pro_dueling: dueling head, SumTree PER      (the paper's algorithm)
-  #   dueling:     dueling head, uniform replay   (ablation)
-  #   per:         plain head, SumTree PER        (ablation)
-  algorithm: pro_dueling
-  seed: 1
-  hidden: [128, 64]            # Fig. 4: FC 128 -> FC 64
-  aggregation: mean            # mean: Q = V + A - mean(A) (Wang et al.); sum: Eq. 4 literally
-  optimizer:
-    learning_rate: 1.0e-4      # Table II
-    beta1: 0.9                 # PyTorch Adam defaults (paper silent)
-    beta2: 0.999
-    eps: 1.0e-8
-    max_grad_norm: 10.0        # global-norm clipping; null = off
-  loss: squared                # squared: 0.5 * delta^2 (Eq. 1); huber
-  huber_delta: 1.0
-  gamma: 0.99                  # NOT THE PAPER'S reading (0.999 read as gamma): Table II's "attenuation
-                               #   factor" 0.999 is read as the epsilon decay per step below, and gamma
-                               #   is ROBOTIS turtlebot3_machine_learning's 0.99
-  batch_size: 128              # Table II "number of learning experiences per round"
-  learning_starts: 128         # learn once the buffer holds one batch
-  learn_every: 1               # one learning step per control step
-  gradient_steps: 1            # gradient steps (batches) per learning step
-  target_update_every: 1000    # learning steps between target-network copies
-  target_tau: 1.0              # target <- tau * online + (1 - tau) * target at each update; 1 = hard copy
-  n_step: 3                    # NOT THE PAPER'S (1): 3-step returns (Hessel et al. 2018)
+  gamma: 0.99
+  n_step: 3
   n_step_cut: exploratory
-  double_dqn: false            # the paper has none
-  after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above from the episode after
-                               #   the run's first goal on (from_goals); also learning_rate, gradient_steps and
-                               #   epsilon_end (for exploration.end); null: none, the paper's
-    n_step: 5                  #   5-step returns from then on ...
-    target_update_every: 500   #   ... and a target copy every 500 learning steps: fewer dips after converging
-    epsilon_end: 0.01
-    from_goals: 1              #   switch after the run's 1st goal; null: once 18 of 20 episodes in a row reached
-                               #   the goal (the README's convergence, the shipped switch of session 15)
   replay:
-    capacity: 100000           # NOT THE PAPER'S (Table II: 10000, about 30 episodes): no forgetting
-    alpha: 0.6                 # Schaul et al. 2016, proportional variant
-    beta0: 0.4                 # Schaul et al. 2016
-    beta_steps: 100000         # beta -> 1 linearly over this many learning steps
-    epsilon: 1.0e-6            # added to |TD error|
-    priority_clip: null        # cap on |TD error| for priorities; null = none
+    capacity: 100000
   exploration:
-    kind: exponential          # exponential | linear
-    unit: step                 # NOT THE PAPER'S reading (episode, decay 0.98): episode | step
-    start: 1.0
-    end: 0.05
-    decay: 0.999               # per unit (exponential): Table II's "attenuation factor" 0.999, per step
-    duration: 150              # units from start to end (linear)
-    restart_after: null        # training episodes in a row without a goal after which epsilon starts
-    restart_epsilon: 0.5       #   again from restart_epsilon (null: never; not in the paper; README,
-                               #   "What the trap is")
-    hold_max: null             # an exploratory action is held for n steps, P(n) ~ n^-hold_exponent on
-    hold_exponent: 2.0         #   1..hold_max (Dabney et al. 2021; null: one step; not in the paper, README)
-    hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays
-                               #   the share of exploratory steps (false: Dabney et al.'s epsilon per start)
-    hold_until_goals: null     # hold only until this many training episodes reached the goal (null: always)
-
-state:
-  sectors: 12                  # 12 sector minima ...
-  fov_deg: 180.0               # ... over the front 180 degrees (15 degrees each)
-  normalize: true              # network input: ranges/range_max, D_g/distance_scale, theta/pi
-  distance_scale: 5.0          # metres
-
+    unit: step
+    decay: 0.999
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
+    epsilon_end: 0.01
+    from_goals: 1
 reward:
-  kind: null                   # paper (Eq. 5) | sparse; null = sparse for dqn, paper otherwise
-  heading: 1.0                 # C: +C if |theta_g| < pi/2 else -C, every step
-  goal: 1000.0                 # r_goal: NOT THE EARLIER CHOICE (200); the paper gives no value (a
-                               #   positive integer); 1000 makes reaching the goal worth more than
-                               #   collecting the heading reward C for ever (C / (1 - gamma) = 100)
-  collision: -200.0            # r_collide
-  goal_distance: 0.2           # c_d, metres
-  collision_distance: 0.18     # c_o, metres from the laser at the robot centre
-  use_contact: true            # a simulator contact also ends the episode as a collision
-  scale: 0.005                 # rewards x this before learning (Q in units of ~1); records keep the units above
-  shaping: none                # none | geodesic: learn from R + gamma*Phi(s') - Phi(s), Phi = -w * (distance
-                               #   to the goal round the map's obstacles); Ng et al. 1999; not in the paper
-  shaping_weight: 10.0         # w, reward units per metre
-
-actions:                       # Table I
-  linear_speed: 0.15           # m/s, constant
-  angular_speeds: [-1.5, -0.75, 0.0, 0.75, 1.5]   # rad/s for actions 0..4
-
+  goal: 1000.0
 trainer:
-  max_steps: 400               # Table II; reaching it is a timeout (truncation, bootstrapped)
-  checkpoint_every: 1          # episodes between checkpoints
-  eval_every: 10               # greedy run of the task every N episodes and at the end (0: never);
-                               # model.safetensors is the network of the best one (goal, then fewest steps)
-  eval_runs: 3                 # greedy runs per evaluation (each with other laser noise); all must reach the goal
-  keep_within: 0.0             # a later evaluation whose mean steps are below (1 + this) x the fewest so far
-                               # replaces the kept network (0: only fewer steps do; 0.05 measured, README)
-  start_yaw_spread: 0.0        # training episodes start at the task's yaw + uniform [-this, this] rad (0: the
-                               # paper's fixed start; evaluations always start there; not in the paper, README)
-  start_yaw_until_goals: null  # draw start headings only until this many training episodes reached the goal
-                               # (null: the whole run)
-  hindsight_until_goals: 1     # NOT THE PAPER'S (none): a rescue from the heading-reward trap before the first
-  hindsight_after_misses: 100  #   goal (README, "What the trap is"): once 100 training episodes in a row missed
-                               #   the goal, and until 1 reached it, each missed episode is stored a second time
-                               #   as if the goal had been where it ended (hindsight relabelling, Andrychowicz et
-                               #   al. 2017, "final"); a run that finds its goal sooner is untouched.
-                               #   hindsight_until_goals: null: never (the paper's)
+  hindsight_until_goals: 1
+  hindsight_after_misses: 100
