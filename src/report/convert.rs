@@ -62,6 +62,7 @@ pub fn eval_rows(evals: &[rl::EvalPoint], keep_within: f64) -> Vec<EvalRow> {
                 episode_return: e.total_reward,
                 path_length_m: e.path_length_m,
                 best: is_best,
+                goal_steps: e.goal_steps,
             }
         })
         .collect()

@@ -21,7 +21,7 @@
 //! which resume drops and the episode is re-run; the other order could lose
 //! a row, which resume reports as [`ReportError::MissingRows`].
 
-use super::csv_io::{self, display, CsvError, CsvRows};
+use super::csv_io::{self, display, display_opt, CsvError, CsvRows};
 use super::episode::{episode_header, EpisodeRow, EPISODE_COLUMNS};
 use super::error::ReportError;
 use super::path_record::PathRecord;
@@ -73,7 +73,7 @@ const EVAL_PATH: &str = "eval_path.csv";
 const EVALS: &str = "evals.csv";
 
 /// Header of `RUN/evals.csv`, in column order.
-pub const EVALS_COLUMNS: [&str; 8] = [
+pub const EVALS_COLUMNS: [&str; 9] = [
     "episode",
     "runs",
     "goals",
@@ -82,6 +82,7 @@ pub const EVALS_COLUMNS: [&str; 8] = [
     "return",
     "path_length_m",
     "best",
+    "goal_steps",
 ];
 
 /// One greedy run made during training (`trainer.eval_every`): a row of
@@ -106,6 +107,10 @@ pub struct EvalRow {
     pub path_length_m: f64,
     #[serde(with = "csv_io::bool_digit")]
     pub best: bool,
+    /// Mean steps of the runs that reached the goal; empty when none did.
+    /// `steps` is the mean over every run, failed ones included.
+    #[serde(serialize_with = "display_opt", default)]
+    pub goal_steps: Option<f64>,
 }
 
 const WORLD: &str = "world_2d.json";

@@ -67,6 +67,12 @@ pub struct EvalPoint {
     #[serde(rename = "return")]
     pub total_reward: f64,
     pub path_length_m: f64,
+    /// Mean steps of the runs that reached the goal (`None` when none did;
+    /// absent in checkpoints of older versions). Not `steps` when a run
+    /// failed: a collision after 95 steps pulls the mean of two 290-step
+    /// goals down to 225, which reads like a shorter way.
+    #[serde(default)]
+    pub goal_steps: Option<f64>,
 }
 
 impl EvalPoint {
@@ -102,14 +108,16 @@ pub fn fewest_goal_steps(evals: &[EvalPoint]) -> Option<f64> {
 }
 
 /// The log line of an evaluation: `greedy runs after 40 episodes: 3/3
-/// reached the goal, mean 251 steps, 7.51 m`.
+/// reached the goal, mean 251 steps, 7.51 m`; when some but not all runs
+/// did, their own mean follows (`2/3 reached the goal (in 290 steps), mean
+/// 225 steps, ...`).
 impl std::fmt::Display for EvalPoint {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "greedy runs after {} episodes: {}/{} reached the goal, mean {:.0} steps, {:.2} m",
-            self.episode, self.goals, self.runs, self.steps, self.path_length_m
-        )
+        write!(f, "greedy runs after {} episodes: {}/{} reached the goal", self.episode, self.goals, self.runs)?;
+        if let (Some(g), true) = (self.goal_steps, self.goals < self.runs) {
+            write!(f, " (in {g:.0} steps)")?;
+        }
+        write!(f, ", mean {:.0} steps, {:.2} m", self.steps, self.path_length_m)
     }
 }
 

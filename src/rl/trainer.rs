@@ -194,17 +194,23 @@ impl Trainer {
             steps: 0.0,
             total_reward: 0.0,
             path_length_m: 0.0,
+            goal_steps: None,
         };
+        let mut goal_steps = 0u64;
         for _ in 0..runs {
             let e = self.evaluate(env)?;
             if e.outcome == Outcome::Goal {
                 point.goals += 1;
+                goal_steps += u64::from(e.steps);
             } else if point.outcome == Outcome::Goal {
                 point.outcome = e.outcome;
             }
             point.steps += f64::from(e.steps) / f64::from(runs);
             point.total_reward += e.total_reward / f64::from(runs);
             point.path_length_m += e.path_length_m / f64::from(runs);
+        }
+        if point.goals > 0 {
+            point.goal_steps = Some(goal_steps as f64 / f64::from(point.goals));
         }
         let best = point.beats(fewest_goal_steps(&self.evals), self.cfg.trainer.keep_within);
         if best {

@@ -147,7 +147,7 @@ fn episodes_without_a_goal_restart_exploration_across_a_resume() {
 fn eval_point_order() {
     let p = |outcome, steps| {
         let goals = if outcome == Outcome::Goal { 3 } else { 2 };
-        EvalPoint { episode: 0, runs: 3, goals, outcome, steps, total_reward: 0.0, path_length_m: 0.0 }
+        EvalPoint { episode: 0, runs: 3, goals, outcome, steps, total_reward: 0.0, path_length_m: 0.0, goal_steps: None }
     };
     // Within 0: fewer steps than every earlier goal.
     assert!(p(Outcome::Goal, 90.0).beats(None, 0.0));
@@ -168,6 +168,13 @@ fn eval_point_order() {
     assert_eq!(
         p(Outcome::Goal, 250.6).to_string(),
         "greedy runs after 0 episodes: 3/3 reached the goal, mean 251 steps, 0.00 m"
+    );
+    // Two 290-step goals and a collision after 95 steps: the goals' own
+    // mean is in the line, so 225 does not read like a shorter way.
+    let partial = EvalPoint { goal_steps: Some(289.5), ..p(Outcome::Collision, 224.67) };
+    assert_eq!(
+        partial.to_string(),
+        "greedy runs after 0 episodes: 2/3 reached the goal (in 290 steps), mean 225 steps, 0.00 m"
     );
 }
 
@@ -194,13 +201,69 @@ fn a_later_network_nearly_as_short_replaces_the_kept_one() {
     tr.run(&mut KinematicEnv::new(3.0, vec![]), 32, &mut |_| Ok(()), None).unwrap();
     let goals: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.outcome == Outcome::Goal).collect();
     assert!(goals.len() >= 2, "fewer than two greedy runs reached the goal: {:?}", tr.evals());
-    assert!(goals.iter().all(|e| e.steps == 1.0));
+    assert!(goals.iter().all(|e| e.steps == 1.0 && e.goal_steps == Some(1.0)));
+    // goal_steps counts only the runs that reached the goal: one step each.
+    for e in tr.evals() {
+        assert_eq!(e.goal_steps, (e.goals > 0).then_some(1.0), "{e:?}");
+    }
+
     assert_eq!(tr.best(), goals.last().copied());
     let rows = crate::report::eval_rows(tr.evals(), 0.05);
     let marked: Vec<u32> = rows.iter().filter(|r| r.best).map(|r| r.episode).collect();
     assert_eq!(marked, goals.iter().map(|e| e.episode).collect::<Vec<_>>());
     let strict = crate::report::eval_rows(tr.evals(), 0.0);
     assert_eq!(strict.iter().filter(|r| r.best).count(), 1, "with keep_within 0 only the first goal is marked");
+}
+
+/// Every second reset starts 1.2 m from the goal instead of one step
+/// from it, so each 2-run evaluation has one run that reaches the goal in
+/// one step and one that does not.
+struct EverySecondStartFar {
+    inner: KinematicEnv,
+    resets: u32,
+}
+
+impl RobotEnv for EverySecondStartFar {
+    fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<crate::rl::Observation, crate::rl::EnvError> {
+        self.resets += 1;
+        let start = if self.resets % 2 == 0 { Pose2::new(-1.0, 0.0, 0.0) } else { start };
+        self.inner.reset(start, goal)
+    }
+    fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), crate::rl::EnvError> {
+        self.inner.start_step(linear, angular)
+    }
+    fn finish_step(&mut self) -> Result<crate::rl::Observation, crate::rl::EnvError> {
+        self.inner.finish_step()
+    }
+}
+
+/// An evaluation in which some runs miss the goal records the goals' own
+/// mean steps (`goal_steps`) beside the mean over every run (`steps`),
+/// and `evals.csv` carries both.
+#[test]
+fn an_evaluation_records_the_mean_steps_of_its_goals_apart() {
+    let mut tr = one_step_goal_trainer(0.0);
+    let mut env = EverySecondStartFar { inner: KinematicEnv::new(3.0, vec![]), resets: 0 };
+    tr.run(&mut env, 12, &mut |_| Ok(()), None).unwrap();
+    let partial: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.goals > 0 && e.goals < e.runs).collect();
+    assert!(!partial.is_empty(), "no evaluation had both a goal and a miss: {:?}", tr.evals());
+    for e in &partial {
+        assert_eq!(e.goal_steps, Some(1.0), "{e:?}");
+        assert!(e.steps > 1.0, "the missed run counts in steps: {e:?}");
+        assert!(e.to_string().contains("(in 1 steps)"), "{e}");
+    }
+    for e in tr.evals().iter().filter(|e| e.goals == 0) {
+        assert_eq!(e.goal_steps, None, "{e:?}");
+    }
+    let dir = temp_dir("goal_steps");
+    let run = crate::report::RunDir::create(dir.join("run"), &serde_json::json!({})).unwrap();
+    run.write_evals(&crate::report::eval_rows(tr.evals(), 0.0)).unwrap();
+    let text = std::fs::read_to_string(dir.join("run/evals.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("episode,runs,goals,outcome,steps,return,path_length_m,best,goal_steps"));
+    let row = lines.find(|l| l.starts_with(&format!("{},", partial[0].episode))).unwrap();
+    assert!(row.ends_with(",1"), "{row}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
