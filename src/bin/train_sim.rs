@@ -11,6 +11,7 @@
 //!                    [--reward paper|sparse] [--config FILE] [--overwrite [true|false]]
 //!                    [--resume [true|false]] [--checkpoints [true|false]]
 //!                    [--random-tasks NAME,NAME...] [--validate-every N [--validate-tasks 30]]
+//!                    [--episode-ends FILE]
 //! pd_train_sim drive --model FILE_OR_RUN_DIR [--task corridor] [--tasks FILE] [--world NAME]
 //!                    [--start X,Y,YAW] [--goal X,Y] [--spawn-after 10] [--max-steps 1000]
 //!                    [--seed 0] [--path-csv FILE] [--figure FILE.png]
@@ -32,6 +33,11 @@
 //! `model.safetensors`, the last one as `model_last.safetensors`: DQN's
 //! greedy policy swings from one evaluation to the next, and the last
 //! network is often not the best.
+//!
+//! `--episode-ends FILE` also writes where each training episode ended and
+//! how many actions it took after its last random one
+//! (`report::convert::episode_ends_csv`): a collision long after the last
+//! random action is one the greedy policy drove into, not exploration's.
 //!
 //! `validate --model M --random-tasks ... [--seed S]` drives a model through
 //! the same validation tasks with `navigate_node`'s `Navigator`.
@@ -139,6 +145,9 @@ struct TrainArgs {
     /// Random tasks in the validation set
     #[arg(long, value_name = "N", default_value_t = 30)]
     validate_tasks: usize,
+    /// Also write FILE (CSV): where each training episode ended (x, y, yaw) and the actions after its last random one [default: not written]
+    #[arg(long, value_name = "FILE")]
+    episode_ends: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -517,7 +526,7 @@ fn train(a: &TrainArgs) -> Result<()> {
                 "stopped after {} episodes; --resume continues from the checkpoint",
                 run.trainer().episodes_done()
             ));
-            return Ok(());
+            return write_episode_ends(a.episode_ends.as_deref(), run.trainer().records());
         }
         let Some(v) = validation.as_mut() else { continue };
         v.rewind();
@@ -554,7 +563,15 @@ fn train(a: &TrainArgs) -> Result<()> {
     } else {
         run.greedy_run(&mut *env, console)?;
     }
+    write_episode_ends(a.episode_ends.as_deref(), run.trainer().records())?;
     run.finish(true, console)
+}
+
+/// `--episode-ends FILE`: [`report::convert::episode_ends_csv`] of every
+/// episode of the run (a resumed run's earlier ones too).
+fn write_episode_ends(path: Option<&Path>, records: &[pro_dueling::rl::EpisodeRecord]) -> Result<()> {
+    let Some(path) = path else { return Ok(()) };
+    std::fs::write(path, report::convert::episode_ends_csv(records)).with_context(|| format!("writing {}", path.display()))
 }
 
 /// SimEnv reports contacts; navigate_node cannot see them, so neither does

@@ -41,6 +41,43 @@ impl From<&rl::EpisodeRecord> for EpisodeRow {
     }
 }
 
+/// Header of [`episode_ends_csv`], in column order.
+pub const EPISODE_ENDS_COLUMNS: [&str; 7] = ["episode", "outcome", "steps", "end_x", "end_y", "end_yaw", "steps_since_random"];
+
+/// One row of [`episode_ends_csv`].
+#[derive(serde::Serialize)]
+struct EpisodeEndRow {
+    episode: u32,
+    outcome: rl::Outcome,
+    steps: u32,
+    #[serde(serialize_with = "super::csv_io::display_opt")]
+    end_x: Option<f64>,
+    #[serde(serialize_with = "super::csv_io::display_opt")]
+    end_y: Option<f64>,
+    #[serde(serialize_with = "super::csv_io::display_opt")]
+    end_yaw: Option<f64>,
+    steps_since_random: Option<u32>,
+}
+
+/// Where each training episode ended, as CSV (`pd_train_sim train
+/// --episode-ends`): the robot's pose at its end, and the actions taken
+/// after its last random one (0: the last action was random; empty: none
+/// was). A collision with a large `steps_since_random` is one the greedy
+/// policy drove into. Records of older checkpoints have empty fields.
+pub fn episode_ends_csv(records: &[rl::EpisodeRecord]) -> String {
+    let rows = records.iter().map(|r| EpisodeEndRow {
+        episode: r.episode,
+        outcome: r.outcome,
+        steps: r.steps,
+        end_x: r.end_pose.map(|p| p.x),
+        end_y: r.end_pose.map(|p| p.y),
+        end_yaw: r.end_pose.map(|p| p.yaw),
+        steps_since_random: r.steps_since_random,
+    });
+    let bytes = super::csv_io::to_csv(Some(&EPISODE_ENDS_COLUMNS), rows);
+    String::from_utf8(bytes).expect("CSV of numbers and outcome words is UTF-8")
+}
+
 /// The rows of `RUN/evals.csv` for the trainer's greedy runs, `best` marking
 /// each run whose network the trainer kept when it was made (with the run's
 /// `trainer.keep_within`); the last marked one is `model.safetensors`.
@@ -157,6 +194,8 @@ mod tests {
             env_steps_per_s: 1000.0,
             path_length_m: 1.2,
             learn_steps: 99,
+            end_pose: None,
+            steps_since_random: None,
         };
         let e = EpisodeRow::from(&r);
         assert_eq!(
@@ -164,6 +203,21 @@ mod tests {
             (3, 40, rl::Outcome::Timeout)
         );
         assert_eq!((e.episode_return, e.mean_loss), (-12.5, Some(0.25)));
+        // Where episodes ended: a record of an older checkpoint has empty
+        // fields, a new one its pose and the actions since its last random one.
+        let newer = rl::EpisodeRecord {
+            episode: 4,
+            outcome: rl::Outcome::Collision,
+            end_pose: Some(Pose2::new(0.5, -1.25, 3.0)),
+            steps_since_random: Some(17),
+            ..r.clone()
+        };
+        assert_eq!(
+            episode_ends_csv(&[r.clone(), newer]),
+            "episode,outcome,steps,end_x,end_y,end_yaw,steps_since_random\n\
+             3,timeout,40,,,,\n\
+             4,collision,40,0.5,-1.25,3,17\n"
+        );
         let ev = rl::EvalResult {
             outcome: rl::Outcome::Goal,
             steps: 1,

@@ -328,6 +328,8 @@ mod tests {
             env_steps_per_s: 0.0,
             path_length_m: 0.0,
             learn_steps: 0,
+            end_pose: None,
+            steps_since_random: None,
         };
         let mut both = [0, 0];
         for _ in 0..400 {

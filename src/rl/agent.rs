@@ -373,6 +373,9 @@ pub struct Agent {
     held: Option<(usize, u32)>,
     /// `false` turns holds off (the trainer's `exploration.hold_until_goals`).
     holds_allowed: bool,
+    /// Whether [`Self::act`]'s last action was a random one (drawn, or a
+    /// held draw) rather than the greedy one.
+    last_random: bool,
     /// `exploration.mean_hold()`, computed once.
     mean_hold: f64,
     /// Whether `agent.after_convergence` applies (set by the trainer).
@@ -417,6 +420,7 @@ impl Agent {
             counters: Counters::default(),
             held: None,
             holds_allowed: true,
+            last_random: false,
             mean_hold: cfg.exploration.mean_hold(),
             switched: false,
             cfg,
@@ -571,6 +575,7 @@ impl Agent {
     /// An epsilon-greedy action at the current epsilon.
     pub fn act(&mut self, state: &[f32]) -> Result<usize, RlError> {
         self.check_state(state)?;
+        self.last_random = true;
         if let Some((a, left)) = self.held {
             self.held = (left > 1).then(|| (a, left - 1));
             return Ok(a);
@@ -589,8 +594,16 @@ impl Agent {
             }
             Ok(a)
         } else {
+            self.last_random = false;
             self.greedy(state)
         }
+    }
+
+    /// Whether the last action of [`Self::act`] was random (an epsilon draw,
+    /// or a step of a held one) rather than the greedy one. A random draw
+    /// may still pick the greedy action.
+    pub fn last_action_random(&self) -> bool {
+        self.last_random
     }
 
     /// Stores a transition. `terminal` is true for goal and collision only; a

@@ -36,6 +36,16 @@ pub struct EpisodeRecord {
     pub path_length_m: f64,
     /// Learning steps taken so far in the run.
     pub learn_steps: u64,
+    /// The robot's pose at the episode's end (where it reached the goal,
+    /// collided or timed out); `None` in checkpoints of older versions.
+    #[serde(default)]
+    pub end_pose: Option<Pose2>,
+    /// Actions taken after the episode's last random one (0: the last
+    /// action was random); `None` when every action was greedy (and in
+    /// checkpoints of older versions). Tells a collision that exploration
+    /// caused from one the greedy policy drove into.
+    #[serde(default)]
+    pub steps_since_random: Option<u32>,
 }
 
 /// A greedy (epsilon = 0, no learning) run of the task.

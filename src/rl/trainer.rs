@@ -378,11 +378,13 @@ impl Trainer {
         let (mut steps, mut ret, mut path_len) = (0u32, 0.0f64, 0.0f64);
         let (mut loss_sum, mut loss_n) = (0.0f64, 0u32);
         let mut outcome = Outcome::Timeout;
+        let mut since_random: Option<u32> = None;
         while steps < self.task.max_steps {
             if stop.is_some_and(|f| f.load(Ordering::Relaxed)) {
                 return Ok(None);
             }
             let a = self.agent.act(&self.state)?;
+            since_random = if self.agent.last_action_random() { Some(0) } else { since_random.map(|k| k + 1) };
             let (v, w) = self.logic.actions().command(a)?;
             // Learn while the environment steps: a remote simulator (ROS
             // lockstep) computes the period on the other core meanwhile. The
@@ -436,6 +438,8 @@ impl Trainer {
             env_steps_per_s: if wall > 0.0 { steps as f64 / wall } else { 0.0 },
             path_length_m: path_len,
             learn_steps: self.agent.counters().learn_steps,
+            end_pose: Some(pose),
+            steps_since_random: since_random,
         };
         self.records.push(rec.clone());
         if self.cfg.agent.exploration.restarts_after(episodes_since_goal(&self.records)) {

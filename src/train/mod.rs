@@ -430,6 +430,8 @@ mod tests {
             env_steps_per_s: 0.0,
             path_length_m: 0.0,
             learn_steps: 0,
+            end_pose: None,
+            steps_since_random: None,
         };
         assert_eq!(rl::episodes_since_goal(&[]), 0);
         let mut records: Vec<_> = (0..30).map(|e| rec(e, rl::Outcome::Collision)).collect();

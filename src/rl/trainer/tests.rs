@@ -768,3 +768,33 @@ fn hindsight_after_misses_leaves_the_run_alone_until_then() {
     assert_eq!(a.agent().counters(), b.agent().counters());
     assert!(b.agent().replay().len() > a.agent().replay().len(), "the 4th missed episode stored twice");
 }
+
+/// Each record says where its episode ended and how many actions came
+/// after its last random one: with epsilon 1 the last action is always
+/// random (0), with epsilon 0 none is (`None`), and in between the count
+/// never exceeds the episode's steps.
+#[test]
+fn records_say_where_an_episode_ended_and_how_long_after_a_random_action() {
+    let run = |epsilon: f64| {
+        let mut cfg = small_cfg(Algorithm::ProDueling);
+        cfg.agent.exploration.start = epsilon;
+        cfg.agent.exploration.end = epsilon;
+        cfg.trainer.eval_every = 0; // no greedy run after the last episode moves the robot
+        let mut tr = Trainer::new(cfg, small_task()).unwrap();
+        let mut env = small_env();
+        tr.run(&mut env, 6, &mut |_| Ok(()), None).unwrap();
+        (tr.records().to_vec(), env.pose)
+    };
+    let (all_random, last_pose) = run(1.0);
+    assert!(all_random.iter().all(|r| r.steps_since_random == Some(0)), "{all_random:?}");
+    assert_eq!(all_random.last().unwrap().end_pose, Some(last_pose), "the last episode ended where the robot is");
+    assert!(all_random.iter().all(|r| r.end_pose.is_some()));
+    let (greedy, _) = run(0.0);
+    assert!(greedy.iter().all(|r| r.steps_since_random.is_none()), "{greedy:?}");
+    let (half, _) = run(0.5);
+    for r in &half {
+        let k = r.steps_since_random.expect("60-step episodes at epsilon 0.5 have a random action");
+        assert!(k < r.steps, "{r:?}");
+    }
+    assert!(half.iter().any(|r| r.steps_since_random > Some(0)), "{half:?}");
+}
