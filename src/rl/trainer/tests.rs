@@ -215,35 +215,17 @@ fn a_later_network_nearly_as_short_replaces_the_kept_one() {
     assert_eq!(strict.iter().filter(|r| r.best).count(), 1, "with keep_within 0 only the first goal is marked");
 }
 
-/// Every second reset starts 1.2 m from the goal instead of one step
-/// from it, so each 2-run evaluation has one run that reaches the goal in
-/// one step and one that does not.
-struct EverySecondStartFar {
-    inner: KinematicEnv,
-    resets: u32,
-}
-
-impl RobotEnv for EverySecondStartFar {
-    fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<crate::rl::Observation, crate::rl::EnvError> {
-        self.resets += 1;
-        let start = if self.resets % 2 == 0 { Pose2::new(-1.0, 0.0, 0.0) } else { start };
-        self.inner.reset(start, goal)
-    }
-    fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), crate::rl::EnvError> {
-        self.inner.start_step(linear, angular)
-    }
-    fn finish_step(&mut self) -> Result<crate::rl::Observation, crate::rl::EnvError> {
-        self.inner.finish_step()
-    }
-}
-
 /// An evaluation in which some runs miss the goal records the goals' own
 /// mean steps (`goal_steps`) beside the mean over every run (`steps`),
 /// and `evals.csv` carries both.
 #[test]
 fn an_evaluation_records_the_mean_steps_of_its_goals_apart() {
     let mut tr = one_step_goal_trainer(0.0);
-    let mut env = EverySecondStartFar { inner: KinematicEnv::new(3.0, vec![]), resets: 0 };
+    // Every second reset starts 1.2 m from the goal instead of one step
+    // from it, so each 2-run evaluation has one run that reaches the goal
+    // in one step and one that does not.
+    let far = |i: usize, start: Pose2| if i % 2 == 1 { Pose2::new(-1.0, 0.0, 0.0) } else { start };
+    let mut env = RecordingStarts { inner: KinematicEnv::new(3.0, vec![]), starts: Vec::new(), start_for: far };
     tr.run(&mut env, 12, &mut |_| Ok(()), None).unwrap();
     let partial: Vec<&EvalPoint> = tr.evals().iter().filter(|e| e.goals > 0 && e.goals < e.runs).collect();
     assert!(!partial.is_empty(), "no evaluation had both a goal and a miss: {:?}", tr.evals());
@@ -521,16 +503,23 @@ fn stop_flag_drops_partial_episode() {
     assert!(matches!(r, Err(RlError::Callback { episode: 0, .. })));
 }
 
-/// An environment that remembers where each reset put the robot.
+/// An environment that remembers the start each reset asked for, and
+/// starts the robot at `start_for(reset index from 0, that start)`.
 struct RecordingStarts {
     inner: KinematicEnv,
     starts: Vec<Pose2>,
+    start_for: fn(usize, Pose2) -> Pose2,
+}
+
+fn asked(_: usize, start: Pose2) -> Pose2 {
+    start
 }
 
 impl RobotEnv for RecordingStarts {
     fn reset(&mut self, start: Pose2, goal: [f64; 2]) -> Result<crate::rl::Observation, crate::rl::EnvError> {
+        let at = (self.start_for)(self.starts.len(), start);
         self.starts.push(start);
-        self.inner.reset(start, goal)
+        self.inner.reset(at, goal)
     }
     fn start_step(&mut self, linear: f64, angular: f64) -> Result<(), crate::rl::EnvError> {
         self.inner.start_step(linear, angular)
@@ -546,7 +535,7 @@ fn training_episodes_start_at_random_headings_and_evaluations_at_the_tasks() {
     cfg.trainer.start_yaw_spread = 1.0;
     cfg.trainer.eval_every = 0; // only training episodes reset below
     let task = small_task();
-    let mut env = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut env = RecordingStarts { inner: small_env(), starts: Vec::new(), start_for: asked };
     let mut t = Trainer::new(cfg.clone(), task).unwrap();
     t.run(&mut env, 8, &mut |_| Ok(()), None).unwrap();
     assert_eq!(env.starts.len(), 8);
@@ -558,7 +547,7 @@ fn training_episodes_start_at_random_headings_and_evaluations_at_the_tasks() {
     yaws.dedup();
     assert_eq!(yaws.len(), 8, "every episode draws its own heading: {:?}", env.starts);
     // The same seed draws the same headings.
-    let mut again = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut again = RecordingStarts { inner: small_env(), starts: Vec::new(), start_for: asked };
     Trainer::new(cfg.clone(), task).unwrap().run(&mut again, 8, &mut |_| Ok(()), None).unwrap();
     assert_eq!(again.starts, env.starts);
     // A greedy evaluation starts where the task says.
@@ -568,7 +557,7 @@ fn training_episodes_start_at_random_headings_and_evaluations_at_the_tasks() {
     // A resumed run draws the headings the uninterrupted one drew.
     let dir = temp_dir("start_yaw");
     let ck = dir.join("checkpoint");
-    let mut first = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut first = RecordingStarts { inner: small_env(), starts: Vec::new(), start_for: asked };
     let mut r = Trainer::new(cfg.clone(), task).unwrap();
     r.run(&mut first, 5, &mut |_| Ok(()), None).unwrap();
     r.save_checkpoint(&ck).unwrap();
@@ -578,13 +567,13 @@ fn training_episodes_start_at_random_headings_and_evaluations_at_the_tasks() {
     let _ = std::fs::remove_dir_all(&dir);
     // Spread 0 draws nothing: every episode starts at the task's pose.
     cfg.trainer.start_yaw_spread = 0.0;
-    let mut zero = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut zero = RecordingStarts { inner: small_env(), starts: Vec::new(), start_for: asked };
     Trainer::new(cfg.clone(), task).unwrap().run(&mut zero, 4, &mut |_| Ok(()), None).unwrap();
     assert!(zero.starts.iter().all(|s| *s == task.start));
     // With start_yaw_until_goals, only until that many episodes reached the goal.
     cfg.trainer.start_yaw_spread = 1.0;
     cfg.trainer.start_yaw_until_goals = Some(1);
-    let mut gated = RecordingStarts { inner: small_env(), starts: Vec::new() };
+    let mut gated = RecordingStarts { inner: small_env(), starts: Vec::new(), start_for: asked };
     let mut g = Trainer::new(cfg.clone(), task).unwrap();
     g.run(&mut gated, 3, &mut |_| Ok(()), None).unwrap();
     assert!(g.records().iter().all(|r| r.outcome != Outcome::Goal), "the small task takes longer to learn");
