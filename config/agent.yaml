@@ -41,7 +41,7 @@ agent:
   double_dqn: false            # the paper has none
   after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above from the episode after
                                #   the run's first goal on (from_goals); also learning_rate, gradient_steps,
-                               #   epsilon_end (for exploration.end) and n_step_cut; null: none, the paper's
+                               #   epsilon_end (for exploration.end), n_step_cut and double_dqn; null: none, the paper's
     n_step: 5                  #   5-step returns from then on ...
     target_update_every: 500   #   ... and a target copy every 500 learning steps: fewer dips after converging
     from_goals: 1              #   switch after the run's 1st goal; null: once 18 of 20 episodes in a row reached

@@ -195,6 +195,8 @@ pub struct AfterConvergence {
     pub epsilon_end: Option<f64>,
     /// `agent.n_step_cut` from then on.
     pub n_step_cut: Option<NStepCut>,
+    /// `agent.double_dqn` from then on.
+    pub double_dqn: Option<bool>,
 }
 
 impl Default for AgentConfig {
@@ -494,6 +496,7 @@ impl Agent {
         self.switched = switched;
         let lr = self.after().learning_rate.unwrap_or(self.cfg.optimizer.learning_rate);
         self.learner.adam.set_learning_rate(lr);
+        self.learner.set_double_dqn(self.after().double_dqn.unwrap_or(self.cfg.double_dqn));
         let n = self.n_step_now();
         if self.nstep.as_ref().map_or(1, |q| q.n) != n {
             let dim = self.shape().input;

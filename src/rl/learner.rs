@@ -89,6 +89,20 @@ impl Learner {
         }
     }
 
+    /// Turns double DQN's targets on or off (`agent.after_convergence.double_dqn`).
+    pub fn set_double_dqn(&mut self, on: bool) {
+        self.cfg.double_dqn = on;
+        if on != self.ws_next_online.is_some() {
+            let shape = *self.online.shape();
+            self.ws_next_online = on.then(|| Workspace::new(&shape, self.targets.len()));
+        }
+    }
+
+    /// Whether the targets are double DQN's.
+    pub fn double_dqn(&self) -> bool {
+        self.ws_next_online.is_some()
+    }
+
     /// The network shape.
     pub fn shape(&self) -> &NetworkShape {
         self.online.shape()
@@ -362,6 +376,26 @@ mod tests {
                 assert!((l.targets[i] as f64 - expect).abs() < 1e-5, "double {double}, row {i}");
             }
         }
+        // Switched on or off later (agent.after_convergence.double_dqn), a
+        // learner's targets are those of one built that way.
+        let wide = NetworkShape { input: 2, hidden1: 16, hidden2: 16, actions: 5, head: Head::Plain };
+        let (online, target) = (QNetwork::new(wide, &mut rng), QNetwork::new(wide, &mut rng));
+        let b = random_batch(&mut rng, 64, 2, 5);
+        let targets = |mut l: Learner| {
+            l.target = target.clone();
+            l.compute_targets(&b);
+            l.targets
+        };
+        let (plain, double) = (targets(Learner::new(cfg(false), online.clone(), 64)), targets(Learner::new(cfg(true), online.clone(), 64)));
+        assert_ne!(plain, double, "this batch tells the two targets apart");
+        let mut on = Learner::new(cfg(false), online.clone(), 64);
+        on.set_double_dqn(true);
+        assert!(on.double_dqn());
+        assert_eq!(targets(on), double);
+        let mut off = Learner::new(cfg(true), online.clone(), 64);
+        off.set_double_dqn(false);
+        assert!(!off.double_dqn());
+        assert_eq!(targets(off), plain);
     }
 
     #[test]

@@ -355,7 +355,7 @@ fn pro_dueling_learns_chain() {
 /// from the episode after the switch on, and nothing before it.
 #[test]
 fn after_convergence_switches_horizon_and_target_period() {
-    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01), from_goals: None, n_step_cut: None };
+    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01), from_goals: None, n_step_cut: None, double_dqn: Some(true) };
     let exploration = EpsilonSchedule { unit: DecayUnit::Step, decay: 0.5, ..Default::default() };
     let cfg = AgentConfig {
         n_step: 2,
@@ -375,9 +375,11 @@ fn after_convergence_switches_horizon_and_target_period() {
     episode(&mut a, 0);
     assert!(stored(&a).iter().all(|t| t.5 <= 2), "before: 2-step returns");
     assert_eq!(a.learner.adam.config().learning_rate, 1e-4);
+    assert!(!a.learner.double_dqn());
     assert_eq!(a.epsilon(), 0.05, "0.5^6 is below exploration.end");
     a.set_switched(true);
     assert_eq!(a.learner.adam.config().learning_rate, 5e-5);
+    assert!(a.learner.double_dqn(), "after_convergence.double_dqn");
     assert_eq!(a.epsilon(), 0.5f64.powi(6), "the schedule goes on decaying to the new floor");
     episode(&mut a, 10);
     assert_eq!(a.epsilon(), 0.01);
