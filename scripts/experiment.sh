@@ -11,6 +11,9 @@
 #                              [--reward paper|sparse (default: each algorithm's own, as in the paper)]
 #                              [--sim-seed-offset K (the simulator's seed, i.e. the laser noise, is S + K
 #                               instead of S; another noise draw for the same learner seeds; not with --ros)]
+#                              [--episode-ends (each run also writes DIR/WORLD/ALGORITHM_seedS.ends.csv, where
+#                               each training episode ended: pd_train_sim train --episode-ends; not with --ros;
+#                               python3 scripts/episode_ends.py DIR sums them up)]
 #
 # Output: DIR/WORLD/ALGORITHM_seedS/ (run directories), DIR/compare/
 # (each world's figures, steps.png over all worlds, table.md), DIR/results.md
@@ -29,6 +32,7 @@ episodes=""
 config=""
 reward=""
 sim_offset=""
+ends=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -40,8 +44,9 @@ while [ $# -gt 0 ]; do
     --config) config="$(realpath "$2")"; shift 2 ;;
     --reward) reward="$2"; shift 2 ;;
     --sim-seed-offset) sim_offset="$2"; shift 2 ;;
+    --episode-ends) ends=1; shift ;;
     --ros) ros=true; shift ;;
-    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
     *) echo "experiment.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -49,6 +54,7 @@ if [ -n "$sim_offset" ]; then
   [[ "$sim_offset" =~ ^[0-9]+$ ]] || { echo "experiment.sh: --sim-seed-offset '$sim_offset' is not a whole number >= 0" >&2; exit 2; }
   if $ros; then echo "experiment.sh: --sim-seed-offset is for pd_train_sim runs, not --ros (train.launch seeds both from seed:=)" >&2; exit 2; fi
 fi
+if [ -n "$ends" ] && $ros; then echo "experiment.sh: --episode-ends is for pd_train_sim runs, not --ros" >&2; exit 2; fi
 profile="${PRO_DUELING_PROFILE:-release}"
 bin="$here/target/$profile"
 for b in pd_train_sim pd_report; do
@@ -84,7 +90,7 @@ print("x:=%s y:=%s yaw:=%s" % tuple(t["start"][:3]))' "$here/config/tasks.yaml" 
     # draw other laser noise than an uninterrupted one), and they cost time.
     "$bin/pd_train_sim" train --out "$dir" --task "$w" --algorithm "$a" --seed "$s" --checkpoints false \
       ${episodes:+--episodes $episodes} ${config:+--config $config} ${reward:+--reward $reward} \
-      ${sim_offset:+--sim-seed $((s + sim_offset))} > "$dir.log" 2>&1
+      ${sim_offset:+--sim-seed $((s + sim_offset))} ${ends:+--episode-ends "$dir.ends.csv"} > "$dir.log" 2>&1
   fi
   [ -f "$dir/summary.json" ] || { echo "experiment: $w $a seed $s FAILED, see $dir.log" >&2; return 1; }
   # The run's own summary lines (the same for train_node and pd_train_sim).
@@ -94,7 +100,7 @@ print("x:=%s y:=%s yaw:=%s" % tuple(t["start"][:3]))' "$here/config/tasks.yaml" 
   echo "experiment: $w $a seed $s: ${last:0:160} ($((SECONDS - t0)) s)"
 }
 export -f run_one
-export out here bin ros episodes config reward sim_offset
+export out here bin ros episodes config reward sim_offset ends
 
 if $ros; then jobs=1; fi
 t_start=$SECONDS

@@ -39,12 +39,13 @@ bash scripts/rostest.sh 2>&1 | tee "$logs/rostest.log"
 counts "$logs/rostest.log" rostest "${PIPESTATUS[0]}"
 ros_passed=$passed; ros_failed=$failed
 
-# Python through scripts/env.sh, one test each: gazebo_msgs, and the
-# Python state and reward (python/pro_dueling/state.py) against the Rust
-# ones (tests/fixtures/state_parity.json, checked by tests/state_parity.rs).
+# Python through scripts/env.sh, one test each: gazebo_msgs, the Python
+# state and reward (python/pro_dueling/state.py) against the Rust ones
+# (tests/fixtures/state_parity.json, checked by tests/state_parity.rs), and
+# scripts/episode_ends.py on a made-up experiment.
 echo "== python (scripts/env.sh) =="
 py_passed=0; py_failed=0
-for t in python_env state_parity; do
+for t in python_env state_parity episode_ends; do
   if bash scripts/env.sh /usr/bin/python3 "tests/$t.py" 2>&1 | tee "$logs/$t.log"; then
     py_passed=$((py_passed + 1))
   else
