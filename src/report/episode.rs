@@ -10,8 +10,9 @@ use serde::{Deserialize, Serialize};
 
 /// One row of `episodes.csv`: the columns of the trainer's
 /// [`crate::rl::EpisodeRecord`] that the file keeps (not its
-/// `path_length_m`, `learn_steps`) plus the run's rolling success rate,
-/// which [`crate::report::RunDir::append_episode`] fills in. What the report
+/// `path_length_m`, `learn_steps`, `end_pose`, `steps_since_random`) plus
+/// the run's rolling success rate, which
+/// [`crate::report::RunDir::append_episode`] fills in. What the report
 /// reads back, so a type of its own. Its serde form is the CSV row (columns
 /// [`EPISODE_COLUMNS`], floats as `Display`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

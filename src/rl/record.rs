@@ -10,8 +10,9 @@ use serde::{Deserialize, Serialize};
 
 /// One finished training episode, as the trainer records it (and its
 /// checkpoints keep). Its row in the run directory's `episodes.csv` is a
-/// `report::EpisodeRow`: these columns but `path_length_m` and
-/// `learn_steps`, plus the run's rolling success rate.
+/// `report::EpisodeRow`: these columns but `path_length_m`, `learn_steps`,
+/// `end_pose` and `steps_since_random` (those two go to `pd_train_sim
+/// train --episode-ends`), plus the run's rolling success rate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
     /// Episode number, from 0.
