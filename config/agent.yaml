@@ -39,6 +39,8 @@ agent:
   n_step_cut: never            # never | exploratory: end each n-step return before the first later action that is
                                #   not the greedy one (Watkins's Q(lambda)); not in the paper; measured, not shipped (README)
   double_dqn: false            # the paper has none
+  act_average: null            # greedy actions from a moving average of the online network, this weight per
+                               #   gradient step (Polyak averaging); null: the online network acts, the paper's
   after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above from the episode after
                                #   the run's first goal on (from_goals); also learning_rate, gradient_steps,
                                #   epsilon_end (for exploration.end), n_step_cut and double_dqn; null: none, the paper's

@@ -17,6 +17,8 @@
   <arg name="resume" default="false" doc="Continue the run in run_dir from its last checkpoint (after a kill)."/>
   <arg name="overwrite" default="false" doc="Start again in run_dir even if it holds a run with episodes, or files that are not a run (both are errors otherwise)."/>
   <arg name="config" default="$(find pro_dueling)/config/agent.yaml" doc="Learner configuration (YAML)."/>
+  <arg name="episode_ends" default=""
+       doc="Also write where each training episode ended, and how many actions after its last random one, as CSV to this file (at the end or a stop); empty = no file."/>
   <arg name="mode" default="lockstep"
        doc="Simulator mode: lockstep (deterministic, as fast as the CPU allows), fast or realtime (as a Gazebo setup runs)."/>
   <arg name="rviz" default="false" doc="Show the training in rviz."/>
@@ -62,6 +64,7 @@
       <param name="resume" value="$(arg resume)"/>
       <param name="overwrite" value="$(arg overwrite)"/>
       <param name="config" value="$(arg config)"/>
+      <param name="episode_ends" value="$(arg episode_ends)"/>
       <param name="package_root" value="$(find pro_dueling)"/>
       <param name="env/lockstep" value="$(eval arg('mode') == 'lockstep')"/>
     </node>

@@ -526,7 +526,7 @@ fn train(a: &TrainArgs) -> Result<()> {
                 "stopped after {} episodes; --resume continues from the checkpoint",
                 run.trainer().episodes_done()
             ));
-            return write_episode_ends(a.episode_ends.as_deref(), run.trainer().records());
+            return a.episode_ends.as_deref().map_or(Ok(()), |p| run.write_episode_ends(p));
         }
         let Some(v) = validation.as_mut() else { continue };
         v.rewind();
@@ -563,16 +563,12 @@ fn train(a: &TrainArgs) -> Result<()> {
     } else {
         run.greedy_run(&mut *env, console)?;
     }
-    write_episode_ends(a.episode_ends.as_deref(), run.trainer().records())?;
+    if let Some(p) = a.episode_ends.as_deref() {
+        run.write_episode_ends(p)?;
+    }
     run.finish(true, console)
 }
 
-/// `--episode-ends FILE`: [`report::convert::episode_ends_csv`] of every
-/// episode of the run (a resumed run's earlier ones too).
-fn write_episode_ends(path: Option<&Path>, records: &[pro_dueling::rl::EpisodeRecord]) -> Result<()> {
-    let Some(path) = path else { return Ok(()) };
-    std::fs::write(path, report::convert::episode_ends_csv(records)).with_context(|| format!("writing {}", path.display()))
-}
 
 /// SimEnv reports contacts; navigate_node cannot see them, so neither does
 /// this check.

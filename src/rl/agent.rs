@@ -140,7 +140,7 @@ pub struct AgentConfig {
     pub n_step: usize,
     /// Where an n-step return stops before its `n` steps (default `never`;
     /// the paper has one-step returns): `exploratory` ends it before the
-    /// first later action that is not the greedy one of the online network,
+    /// first later action that is not the greedy one of the acting network,
     /// and bootstraps there (Watkins's Q(lambda), Sutton and Barto 2018,
     /// section 12.10), so that the targets are those of the greedy policy
     /// and not of the epsilon-greedy one.
@@ -148,6 +148,16 @@ pub struct AgentConfig {
     /// Double-DQN targets (van Hasselt et al. 2016) (default: `false`; the
     /// paper has none).
     pub double_dqn: bool,
+    /// Weight of the acting network's average (default `null`: the online
+    /// network acts, as in the paper). When set, greedy actions (those of
+    /// epsilon-greedy, of the greedy evaluations and of the kept model) come
+    /// from an exponential moving average of the online network's
+    /// parameters, `acting <- tau * online + (1 - tau) * acting` after every
+    /// gradient step (Polyak and Juditsky 1992's averaging of the iterates),
+    /// so that the policy follows the learning without its step-to-step
+    /// noise. Learning itself is unchanged: the targets still come from the
+    /// target network.
+    pub act_average: Option<f64>,
     /// Replay buffer (uniform or prioritized by `algorithm`).
     pub replay: ReplayConfig,
     /// Epsilon-greedy schedule.
@@ -219,6 +229,7 @@ impl Default for AgentConfig {
             n_step: 1,
             n_step_cut: NStepCut::Never,
             double_dqn: false,
+            act_average: None,
             replay: ReplayConfig::default(),
             exploration: EpsilonSchedule::default(),
             after_convergence: None,
@@ -257,6 +268,9 @@ impl AgentConfig {
         }
         if !(self.target_tau.is_finite() && self.target_tau > 0.0 && self.target_tau <= 1.0) {
             return Err(RlError::config("agent.target_tau", self.target_tau, "must be in (0, 1]"));
+        }
+        if let Some(t) = self.act_average.filter(|t| !(t.is_finite() && *t > 0.0 && *t <= 1.0)) {
+            return Err(RlError::config("agent.act_average", t, "must be in (0, 1] or null"));
         }
         if !(1..=MAX_N_STEP).contains(&self.n_step) {
             return Err(RlError::config("agent.n_step", self.n_step, "must be in 1..=32 (MAX_N_STEP)"));
@@ -382,6 +396,9 @@ pub struct Agent {
     mean_hold: f64,
     /// Whether `agent.after_convergence` applies (set by the trainer).
     switched: bool,
+    /// The averaged acting network (`agent.act_average`); `None`: the
+    /// online network acts.
+    pub(crate) average: Option<QNetwork>,
 }
 
 impl Agent {
@@ -404,6 +421,7 @@ impl Agent {
     /// checkpoint loading, which then overwrites the state).
     pub(crate) fn assemble(cfg: AgentConfig, online: QNetwork, rng: ChaCha8Rng) -> Result<Self, RlError> {
         let shape = *online.shape();
+        let online_copy = online.clone();
         let lcfg = LearnerConfig {
             gamma: cfg.gamma,
             loss: cfg.loss,
@@ -425,6 +443,7 @@ impl Agent {
             last_random: false,
             mean_hold: cfg.exploration.mean_hold(),
             switched: false,
+            average: cfg.act_average.map(|_| online_copy),
             cfg,
         })
     }
@@ -447,6 +466,21 @@ impl Agent {
     /// The target network.
     pub fn target(&self) -> &QNetwork {
         self.learner.target()
+    }
+
+    /// The network whose greedy actions the agent takes: the average of
+    /// `agent.act_average`, else the online network.
+    pub fn acting(&self) -> &QNetwork {
+        self.average.as_ref().unwrap_or(&self.learner.online)
+    }
+
+    /// Swaps `net` into the acting slot (the average, else the online
+    /// network); swapping back restores the agent.
+    pub(crate) fn swap_acting(&mut self, net: &mut QNetwork) {
+        match self.average.as_mut() {
+            Some(a) => std::mem::swap(a, net),
+            None => std::mem::swap(&mut self.learner.online, net),
+        }
     }
 
     /// The replay buffer.
@@ -559,7 +593,8 @@ impl Agent {
     /// Q-values of one state (a view valid until the next call).
     pub fn q_values(&mut self, state: &[f32]) -> Result<&[f32], RlError> {
         self.check_state(state)?;
-        self.learner.online.q_single(state, &mut self.single, &mut self.q);
+        let net = self.average.as_ref().unwrap_or(&self.learner.online);
+        net.q_single(state, &mut self.single, &mut self.q);
         Ok(&self.q)
     }
 
@@ -735,6 +770,9 @@ impl Agent {
         }
         self.replay
             .update_priorities(&self.batch.indices, self.learner.td_abs())?;
+        if let (Some(avg), Some(tau)) = (self.average.as_mut(), self.cfg.act_average) {
+            avg.blend_towards(&self.learner.online, tau as f32);
+        }
         if self.counters.learn_steps % self.target_update_every_now() == 0 {
             if self.cfg.target_tau >= 1.0 {
                 self.learner.sync_target();

@@ -8,6 +8,7 @@
 //! |---|---|---|
 //! | `online.fc1.weight`, `online.fc1.bias`, `online.fc2.*`, `online.value.*`, `online.advantage.*` (dueling) or `online.out.*` (plain) | F32 | PyTorch `nn.Linear` |
 //! | `target.*` | F32 | same |
+//! | `average.*` (with `agent.act_average` only) | F32 | same: the averaged acting network |
 //! | `adam.exp_avg.*`, `adam.exp_avg_sq.*` | F32 | same (PyTorch's state names) |
 //! | `best.*` (once a greedy run reached the goal) | F32 | same: the network of `Trainer::best` |
 //! | `replay.states`, `replay.next_states` | F32 | `[capacity, state_dim]` |
@@ -345,7 +346,7 @@ pub(crate) struct Saved<'a> {
     pub agent: &'a Agent,
     pub records: &'a [EpisodeRecord],
     pub evals: &'a [EvalPoint],
-    /// The best greedy evaluation and its online network's parameters.
+    /// The best greedy evaluation and its acting network's parameters.
     pub best: Option<&'a (EvalPoint, Vec<f32>)>,
 }
 
@@ -366,6 +367,9 @@ pub(crate) fn save_trainer(tr: &Saved<'_>, path: &Path) -> Result<(), RlError> {
     let mut ts = TensorSet::default();
     ts.network("online", &shape, agent.learner.online.params());
     ts.network("target", &shape, agent.learner.target.params());
+    if let Some(avg) = &agent.average {
+        ts.network("average", &shape, avg.params());
+    }
     ts.network("adam.exp_avg", &shape, &agent.learner.adam.m);
     ts.network("adam.exp_avg_sq", &shape, &agent.learner.adam.v);
     if let Some((_, params)) = tr.best {
@@ -462,6 +466,9 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Restored, RlError> {
     rng.set_word_pos(word_pos);
     let mut agent = Agent::assemble(cfg.agent.clone(), online, rng)?;
     f.network("target", &shape, agent.learner.target.params_mut())?;
+    if let Some(avg) = agent.average.as_mut() {
+        f.network("average", &shape, avg.params_mut())?;
+    }
     f.network("adam.exp_avg", &shape, &mut agent.learner.adam.m)?;
     f.network("adam.exp_avg_sq", &shape, &mut agent.learner.adam.v)?;
     agent.learner.adam.t = state.adam_step;
@@ -548,7 +555,8 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Restored, RlError> {
     Ok(Restored { cfg, task: state.task, agent, records: state.records, evals: state.evals, best })
 }
 
-/// Writes the online network with its configuration (see the module docs).
+/// Writes a network (the acting one) with its configuration, as `online.*`
+/// (see the module docs).
 pub(crate) fn save_model(net: &QNetwork, cfg: &RlConfig, path: &Path) -> Result<(), RlError> {
     let shape = *net.shape();
     let mut ts = TensorSet::default();
@@ -565,8 +573,8 @@ pub(crate) fn save_model(net: &QNetwork, cfg: &RlConfig, path: &Path) -> Result<
     write_atomic(path, &bytes)
 }
 
-/// Reads the online network and configuration from a model file or a
-/// checkpoint.
+/// Reads the network and configuration from a model file or a checkpoint:
+/// a checkpoint's acting network, its `average.*` with `agent.act_average`.
 pub(crate) fn load_network(path: &Path) -> Result<(QNetwork, RlConfig), RlError> {
     let bytes = read_file(path)?;
     let f = Loaded::parse(path, &bytes)?;
@@ -577,7 +585,8 @@ pub(crate) fn load_network(path: &Path) -> Result<(QNetwork, RlConfig), RlError>
     let cfg = f.config()?;
     let shape = cfg.agent.shape(cfg.state.dim(), cfg.actions.len());
     let mut params = vec![0.0f32; shape.param_count()];
-    f.network("online", &shape, &mut params)?;
+    let acting = if format == CHECKPOINT_FORMAT && cfg.agent.act_average.is_some() { "average" } else { "online" };
+    f.network(acting, &shape, &mut params)?;
     let net = QNetwork::from_params(shape, params).ok_or_else(|| ck_err(path, "parameter count"))?;
     Ok((net, cfg))
 }

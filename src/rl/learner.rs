@@ -135,10 +135,7 @@ impl Learner {
 
     /// Polyak averaging: `target <- tau * online + (1 - tau) * target`.
     pub fn soft_update_target(&mut self, tau: f32) {
-        let online = self.online.params();
-        for (t, &o) in self.target.params_mut().iter_mut().zip(online) {
-            *t += tau * (o - *t);
-        }
+        self.target.blend_towards(&self.online, tau);
     }
 
     /// TD targets `y = r + gamma^h (1 - terminal) Q_target(s', a*)` (`h` the

@@ -36,7 +36,7 @@ pub struct Trainer {
     shaping_field: Option<Arc<GeodesicField>>,
     /// Greedy runs made during training, in order.
     evals: Vec<EvalPoint>,
-    /// The best of them and its online network's parameters.
+    /// The best of them and its acting network's parameters ([`Agent::acting`]).
     best: Option<(EvalPoint, Vec<f32>)>,
 }
 
@@ -124,12 +124,13 @@ impl Trainer {
         super::checkpoint::save_trainer(&saved, path)
     }
 
-    /// Writes the online network alone (for `navigate_node` and PyTorch).
+    /// Writes the acting network alone (for `navigate_node` and PyTorch):
+    /// the online network, or its average with `agent.act_average`.
     pub fn save_model(&self, path: &Path) -> Result<(), RlError> {
-        super::checkpoint::save_model(self.agent.online(), &self.cfg, path)
+        super::checkpoint::save_model(self.agent.acting(), &self.cfg, path)
     }
 
-    /// Writes the network of [`Self::best`] (the online network when no
+    /// Writes the network of [`Self::best`] (the acting network when no
     /// greedy run has reached the goal yet); `true` when it was the best one.
     pub fn save_best_model(&self, path: &Path) -> Result<bool, RlError> {
         match &self.best {
@@ -157,7 +158,7 @@ impl Trainer {
         self.best.as_ref().map(|(p, _)| p)
     }
 
-    /// [`Self::evaluate`] with the network of [`Self::best`] (the online
+    /// [`Self::evaluate`] with the network of [`Self::best`] (the acting
     /// network when there is none); the agent is left as it was.
     pub fn evaluate_best<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<EvalResult, RlError> {
         let Some((_, params)) = &self.best else {
@@ -165,9 +166,9 @@ impl Trainer {
         };
         let mut net = QNetwork::from_params(*self.agent.shape(), params.clone())
             .ok_or_else(|| RlError::config("best network", params.len(), "does not fit the agent's shape"))?;
-        std::mem::swap(&mut self.agent.learner.online, &mut net);
+        self.agent.swap_acting(&mut net);
         let result = self.evaluate(env);
-        std::mem::swap(&mut self.agent.learner.online, &mut net);
+        self.agent.swap_acting(&mut net);
         result
     }
 
@@ -214,7 +215,7 @@ impl Trainer {
         }
         let best = point.beats(fewest_goal_steps(&self.evals), self.cfg.trainer.keep_within);
         if best {
-            self.best = Some((point.clone(), self.agent.online().params().to_vec()));
+            self.best = Some((point.clone(), self.agent.acting().params().to_vec()));
         }
         self.evals.push(point);
         Ok(best)

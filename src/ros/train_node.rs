@@ -51,6 +51,10 @@ pub struct TrainNodeParams {
     /// Robot description, for the footprint radius used by the report
     /// (default: `<package>/urdf/pro_dueling_burger.urdf`).
     pub robot: String,
+    /// Also write where each training episode ended and how long after its
+    /// last random action, as CSV, to this file, at the end and at a stop
+    /// (default: empty = no file; `pd_train_sim train --episode-ends`).
+    pub episode_ends: String,
     /// Drive the trained model greedily once at the end (default: `true`).
     pub evaluate: bool,
     /// Write `summary.json` and PNG plots at the end (default: `true`).
@@ -75,6 +79,7 @@ impl Default for TrainNodeParams {
             resume: false,
             overwrite: false,
             robot: String::new(),
+            episode_ends: String::new(),
             evaluate: true,
             plots: true,
             env: RosEnvConfig::default(),
@@ -218,7 +223,7 @@ pub fn run() -> anyhow::Result<()> {
                     "train_node: stopped after {} episodes; resume:=true continues from the checkpoint",
                     run.trainer().episodes_done()
                 );
-                return Ok(());
+                return write_episode_ends(&run, &params);
             }
             Ok(_) => break,
             // Ctrl-C during an episode (or a service call): the episode in
@@ -228,7 +233,7 @@ pub fn run() -> anyhow::Result<()> {
                     "train_node: stopped after {} episodes; resume:=true continues from the checkpoint",
                     run.trainer().episodes_done()
                 );
-                return Ok(());
+                return write_episode_ends(&run, &params);
             }
             Err(RlError::Env(e)) => {
                 // The simulator died or stalled mid-episode: that episode is
@@ -247,8 +252,17 @@ pub fn run() -> anyhow::Result<()> {
     if params.evaluate {
         run.greedy_run(&mut env, console)?;
     }
+    write_episode_ends(&run, &params)?;
     // The last thing train_node says: what a user reads without opening a file.
     run.finish(params.plots, console)
+}
+
+/// `~episode_ends`, when given ([`TrainingRun::write_episode_ends`]).
+fn write_episode_ends(run: &TrainingRun, params: &TrainNodeParams) -> anyhow::Result<()> {
+    match params.episode_ends.as_str() {
+        "" => Ok(()),
+        path => run.write_episode_ends(Path::new(path)).context("parameter ~episode_ends"),
+    }
 }
 
 fn wait_for_simulator_forever(env: &RosEnv) -> anyhow::Result<()> {

@@ -304,6 +304,15 @@ impl TrainingRun {
         Ok(())
     }
 
+    /// Writes [`report::convert::episode_ends_csv`] of every episode of the
+    /// run (a resumed run's earlier ones too) to `path`: where each training
+    /// episode ended and how long after its last random action
+    /// (`pd_train_sim train --episode-ends`, `train_node`'s `~episode_ends`).
+    pub fn write_episode_ends(&self, path: &Path) -> anyhow::Result<()> {
+        std::fs::write(path, report::convert::episode_ends_csv(self.trainer.records()))
+            .with_context(|| format!("writing {}", path.display()))
+    }
+
     /// One greedy run of the kept network (the online one without greedy
     /// evaluations) in `env`, written to `eval_path.csv`.
     pub fn greedy_run(&mut self, env: &mut dyn RobotEnv, console: &mut dyn Console) -> anyhow::Result<EvalResult> {

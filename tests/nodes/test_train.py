@@ -45,13 +45,21 @@ class TrainOverRos(unittest.TestCase):
             [exe, "train", "--out", out, "--task", "open",
              "--tasks", os.path.join(root, "tests/fixtures/tasks_easy.yaml"),
              "--config", os.path.join(root, "tests/fixtures/agent_easy.yaml"),
-             "--sim-seed", str(rospy.get_param("~sim_seed"))],
+             "--sim-seed", str(rospy.get_param("~sim_seed")),
+             "--episode-ends", os.path.join(out, "ends.csv")],
             check=True, stdout=subprocess.DEVNULL, timeout=300)
         ros = [[r[k] for k in SAME] for r in read_rows(os.path.join(run_dir, "episodes.csv"))]
         local = [[r[k] for k in SAME] for r in read_rows(os.path.join(out, "episodes.csv"))]
         self.assertEqual(len(ros), len(local))
         for a, b in zip(ros, local):
             self.assertEqual(a, b, "first different episode (ROS vs in-process)")
+        # train_node's ~episode_ends: the same file as pd_train_sim's
+        # --episode-ends, end poses and steps since a random action included.
+        ros_ends = read_rows(run_dir + ".ends.csv")
+        local_ends = read_rows(os.path.join(out, "ends.csv"))
+        self.assertEqual(len(ros_ends), len(ros))
+        self.assertTrue(all(r["end_x"] for r in ros_ends), "end poses missing")
+        self.assertEqual(ros_ends, local_ends, "episode ends differ (ROS vs in-process)")
 
     def test_learns_and_writes_the_run_directory(self):
         run_dir = rospy.get_param("~run_dir")

@@ -234,6 +234,46 @@ fn one_step_is_n_step_one() {
 }
 
 #[test]
+fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
+    let cfg = AgentConfig { act_average: Some(0.25), ..small(Algorithm::ProDueling) };
+    let mut a = Agent::new(cfg, 3, 2).unwrap();
+    assert_eq!(a.acting().params(), a.online().params(), "the average starts as the online network");
+    let s = [0.1f32, 0.2, 0.3];
+    for k in 0..8 {
+        a.observe(&s, k % 2, 1.0, &s, false).unwrap();
+    }
+    let before = a.acting().params().to_vec();
+    a.learn().unwrap().unwrap();
+    let (online, acting) = (a.online().params().to_vec(), a.acting().params().to_vec());
+    for i in 0..before.len() {
+        let want = before[i] + 0.25 * (online[i] - before[i]);
+        assert!((acting[i] - want).abs() <= 1e-6 * (1.0 + want.abs()), "param {i}: {} vs {want}", acting[i]);
+    }
+    assert_ne!(online, acting);
+    // Greedy actions and Q-values are the average's, not the online network's.
+    let mut sc = SingleScratch::new(a.shape());
+    let (mut q_avg, mut q_online) = (vec![0.0; 2], vec![0.0; 2]);
+    a.acting().q_single(&s, &mut sc, &mut q_avg);
+    a.online().q_single(&s, &mut sc, &mut q_online);
+    assert_ne!(q_avg, q_online);
+    assert_eq!(a.q_values(&s).unwrap(), &q_avg[..]);
+    // The acting slot swaps in and out (the trainer's kept network).
+    let mut other = QNetwork::from_params(*a.shape(), vec![0.5; online.len()]).unwrap();
+    a.swap_acting(&mut other);
+    assert!(a.acting().params().iter().all(|&p| p == 0.5));
+    assert_eq!(a.online().params(), &online[..], "the online network stays");
+    a.swap_acting(&mut other);
+    assert_eq!(a.acting().params(), &acting[..]);
+    // Without the option the online network acts.
+    let plain = Agent::new(small(Algorithm::ProDueling), 3, 2).unwrap();
+    assert!(std::ptr::eq(plain.acting(), plain.online()));
+    for bad in [0.0, 1.5, -0.1, f64::NAN] {
+        let e = Agent::new(AgentConfig { act_average: Some(bad), ..Default::default() }, 3, 2).unwrap_err();
+        assert!(e.to_string().contains("agent.act_average"), "{e}");
+    }
+}
+
+#[test]
 fn soft_target_updates_move_part_way() {
     let cfg = AgentConfig { target_tau: 0.25, target_update_every: 1, ..small(Algorithm::Dqn) };
     let mut a = Agent::new(cfg, 3, 2).unwrap();

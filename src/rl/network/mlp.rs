@@ -322,6 +322,13 @@ impl QNetwork {
         self.params.copy_from_slice(&other.params);
     }
 
+    /// Polyak averaging towards `other`: `self <- tau * other + (1 - tau) * self`.
+    pub fn blend_towards(&mut self, other: &QNetwork, tau: f32) {
+        for (p, &o) in self.params.iter_mut().zip(&other.params) {
+            *p += tau * (o - *p);
+        }
+    }
+
     /// Q-values of one state into `q` (length `actions`), without allocating.
     pub fn q_single(&self, x: &[f32], s: &mut SingleScratch, q: &mut [f32]) {
         let sh = &self.shape;

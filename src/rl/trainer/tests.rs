@@ -36,6 +36,7 @@ fn temp_dir(tag: &str) -> std::path::PathBuf {
 fn assert_same_agent(a: &Agent, b: &Agent) {
     assert_eq!(a.online().params(), b.online().params());
     assert_eq!(a.target().params(), b.target().params());
+    assert_eq!(a.average.as_ref().map(|n| n.params()), b.average.as_ref().map(|n| n.params()));
     assert_eq!(a.learner.adam, b.learner.adam);
     assert_eq!(a.replay, b.replay);
     assert_eq!(a.counters(), b.counters());
@@ -79,10 +80,13 @@ fn geodesic_shaping_changes_learning_not_the_records() {
 
 #[test]
 fn checkpoint_round_trip_continues_identically() {
-    for alg in [Algorithm::ProDueling, Algorithm::Dqn] {
-        let dir = temp_dir(&format!("ckpt_{}", alg.as_str()));
+    let mut averaged = small_cfg(Algorithm::ProDueling);
+    averaged.agent.act_average = Some(0.1);
+    let cases = [("pro_dueling", small_cfg(Algorithm::ProDueling)), ("dqn", small_cfg(Algorithm::Dqn)), ("act_average", averaged)];
+    for (tag, cfg) in cases {
+        let dir = temp_dir(&format!("ckpt_{tag}"));
         let path = dir.join("checkpoints/last.safetensors");
-        let mut a = Trainer::new(small_cfg(alg), small_task()).unwrap();
+        let mut a = Trainer::new(cfg, small_task()).unwrap();
         a.set_checkpoint_path(Some(path.clone()));
         a.run(&mut small_env(), 5, &mut |_| Ok(()), None).unwrap();
         assert!(a.agent().counters().learn_steps > 0, "learning must have started");
@@ -367,6 +371,35 @@ fn non_finite_checkpoints_and_models_are_refused_by_name() {
     poison(&m, "online.fc2.weight");
     let e = crate::rl::Policy::load(&m).err().expect("a NaN model must not load").to_string();
     assert!(e.contains("model.safetensors") && e.contains("online.fc2.weight") && e.contains("non-finite"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_averaged_run_keeps_and_saves_its_acting_network() {
+    let dir = temp_dir("act_average");
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.agent.act_average = Some(0.05);
+    cfg.trainer.eval_every = 1;
+    let mut tr = Trainer::new(cfg, small_task()).unwrap();
+    tr.run(&mut small_env(), 4, &mut |_| Ok(()), None).unwrap();
+    let acting = tr.agent().acting().params().to_vec();
+    assert_ne!(&acting[..], tr.agent().online().params(), "the average lags the online network");
+    let (model, ck) = (dir.join("model.safetensors"), dir.join("ck.safetensors"));
+    tr.save_model(&model).unwrap();
+    tr.save_checkpoint(&ck).unwrap();
+    for path in [&model, &ck] {
+        let (net, _) = crate::rl::checkpoint::load_network(path).unwrap();
+        assert_eq!(net.params(), &acting[..], "{}", path.display());
+    }
+    // The kept network of a goal evaluation is the acting one.
+    let mut one = one_step_goal_trainer(0.05);
+    one.cfg.agent.act_average = Some(0.05);
+    let mut one = Trainer::new(one.cfg.clone(), one.task).unwrap();
+    let mut env = KinematicEnv::new(3.0, vec![]);
+    one.run(&mut env, 12, &mut |_| Ok(()), None).unwrap();
+    assert_ne!(one.agent().acting().params(), one.agent().online().params());
+    assert!(one.periodic_eval(&mut env).unwrap(), "a one-step goal is kept: {:?}", one.evals());
+    assert_eq!(&one.best.as_ref().unwrap().1[..], one.agent().acting().params());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -1,0 +1,23 @@
+# Screening row of the README ("What we measured on the way", session 20): the
+# shipped configuration whose greedy actions come from an exponential moving
+# average of the online network, weight 0.001 per gradient step
+# (agent.act_average; learning and its targets unchanged).
+#   bash scripts/experiment.sh --jobs 2 --algorithms pro_dueling \
+#     --config config/ablation/screening/final+act_average0.001.yaml --out DIR
+# Keys not given take the built-in defaults, the paper's literal reading.
+agent:
+  gamma: 0.99
+  n_step: 3
+  act_average: 0.001
+  replay:
+    capacity: 100000
+  exploration:
+    unit: step
+    decay: 0.999
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
+    from_goals: 1
+trainer:
+  hindsight_until_goals: 1
+  hindsight_after_misses: 100
