@@ -1,21 +1,20 @@
 # Screening row of the README ("What we measured on the way", session 20): the
-# shipped configuration whose greedy actions come from an exponential moving
-# average of the online network, weight 0.001 per gradient step
-# (agent.act_average; learning and its targets unchanged).
+# shipped configuration with 8-step returns instead of 5 from the run's first
+# goal on (agent.after_convergence.n_step): uncorrected returns value the
+# epsilon-greedy behaviour, the longer the more, which keeps away from walls.
 #   bash scripts/experiment.sh --jobs 2 --algorithms pro_dueling \
-#     --config config/ablation/screening/final+act_average0.001.yaml --out DIR
+#     --config config/ablation/screening/final+after_convergence_n_step8.yaml --out DIR
 # Keys not given take the built-in defaults, the paper's literal reading.
 agent:
   gamma: 0.99
   n_step: 3
-  act_average: 0.001
   replay:
     capacity: 100000
   exploration:
     unit: step
     decay: 0.999
   after_convergence:
-    n_step: 5
+    n_step: 8
     target_update_every: 500
     from_goals: 1
 trainer:
