@@ -53,13 +53,20 @@ class TrainOverRos(unittest.TestCase):
         self.assertEqual(len(ros), len(local))
         for a, b in zip(ros, local):
             self.assertEqual(a, b, "first different episode (ROS vs in-process)")
-        # train_node's ~episode_ends: the same file as pd_train_sim's
-        # --episode-ends, end poses and steps since a random action included.
+        # train_node's ~episode_ends: the same rows as pd_train_sim's
+        # --episode-ends. The end poses agree to rounding only: over ROS the
+        # heading comes back from the odometry's quaternion (1e-14 rad off).
         ros_ends = read_rows(run_dir + ".ends.csv")
         local_ends = read_rows(os.path.join(out, "ends.csv"))
         self.assertEqual(len(ros_ends), len(ros))
-        self.assertTrue(all(r["end_x"] for r in ros_ends), "end poses missing")
-        self.assertEqual(ros_ends, local_ends, "episode ends differ (ROS vs in-process)")
+        self.assertEqual(len(local_ends), len(ros))
+        pose = ("end_x", "end_y", "end_yaw")
+        for a, b in zip(ros_ends, local_ends):
+            self.assertTrue(all(a[k] for k in pose), "end pose missing: %s" % a)
+            self.assertEqual({k: v for k, v in a.items() if k not in pose},
+                             {k: v for k, v in b.items() if k not in pose}, "episode ends differ (ROS vs in-process)")
+            for k in pose:
+                self.assertAlmostEqual(float(a[k]), float(b[k]), places=9, msg="%s of episode %s" % (k, a["episode"]))
 
     def test_learns_and_writes_the_run_directory(self):
         run_dir = rospy.get_param("~run_dir")
