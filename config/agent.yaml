@@ -41,6 +41,8 @@ agent:
   double_dqn: false            # the paper has none
   act_average: null            # greedy actions from a moving average of the online network, this weight per
                                #   gradient step (Polyak averaging); null: the online network acts, the paper's
+  eval_average: null           # the same average, for the greedy evaluations and the kept model only (training
+                               #   acts with the online network); null: the online network is kept
   after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above from the episode after
                                #   the run's first goal on (from_goals); also learning_rate, gradient_steps,
                                #   epsilon_end (for exploration.end), n_step_cut and double_dqn; null: none, the paper's

@@ -36,6 +36,7 @@ agent:
   n_step_cut: never            # exploratory: n-step returns end before a non-greedy action (not in the paper, README)
   double_dqn: false            # the paper has none
   act_average: null            # weight of the acting network's moving average; null: the online network acts
+  eval_average: null           # the same average for the evaluations and the kept model only; null: none
   after_convergence: null      # {n_step, target_update_every, learning_rate, gradient_steps, epsilon_end, n_step_cut, double_dqn, from_goals}: values that
                                #   replace the ones above (epsilon_end: exploration.end) after the run's from_goals-th goal, or
                                #   once 18 of 20 training episodes in a row reached the goal (not in the paper, README)

@@ -158,6 +158,13 @@ pub struct AgentConfig {
     /// noise. Learning itself is unchanged: the targets still come from the
     /// target network.
     pub act_average: Option<f64>,
+    /// Weight of the evaluated network's average (default `null`: the
+    /// online network is evaluated and kept). The same moving average as
+    /// `act_average`, but only the greedy evaluations, the kept model and the
+    /// model files use it; the online network still acts in training
+    /// (Polyak-Ruppert averaging of the final iterate). Not with
+    /// `act_average`.
+    pub eval_average: Option<f64>,
     /// Replay buffer (uniform or prioritized by `algorithm`).
     pub replay: ReplayConfig,
     /// Epsilon-greedy schedule.
@@ -230,6 +237,7 @@ impl Default for AgentConfig {
             n_step_cut: NStepCut::Never,
             double_dqn: false,
             act_average: None,
+            eval_average: None,
             replay: ReplayConfig::default(),
             exploration: EpsilonSchedule::default(),
             after_convergence: None,
@@ -269,8 +277,13 @@ impl AgentConfig {
         if !(self.target_tau.is_finite() && self.target_tau > 0.0 && self.target_tau <= 1.0) {
             return Err(RlError::config("agent.target_tau", self.target_tau, "must be in (0, 1]"));
         }
-        if let Some(t) = self.act_average.filter(|t| !(t.is_finite() && *t > 0.0 && *t <= 1.0)) {
-            return Err(RlError::config("agent.act_average", t, "must be in (0, 1] or null"));
+        for (key, v) in [("agent.act_average", self.act_average), ("agent.eval_average", self.eval_average)] {
+            if let Some(t) = v.filter(|t| !(t.is_finite() && *t > 0.0 && *t <= 1.0)) {
+                return Err(RlError::config(key, t, "must be in (0, 1] or null"));
+            }
+        }
+        if self.act_average.is_some() && self.eval_average.is_some() {
+            return Err(RlError::config("agent.eval_average", self.eval_average.unwrap_or_default(), "cannot go with agent.act_average (which already evaluates the average)"));
         }
         if !(1..=MAX_N_STEP).contains(&self.n_step) {
             return Err(RlError::config("agent.n_step", self.n_step, "must be in 1..=32 (MAX_N_STEP)"));
@@ -317,6 +330,12 @@ impl AgentConfig {
         }
         self.replay.validate()?;
         self.exploration.validate()
+    }
+
+    /// The weight of the online network's moving average (`act_average` or
+    /// `eval_average`), if one is kept.
+    pub fn average_tau(&self) -> Option<f64> {
+        self.act_average.or(self.eval_average)
     }
 
     /// The largest n-step horizon a transition of this configuration can
@@ -396,8 +415,8 @@ pub struct Agent {
     mean_hold: f64,
     /// Whether `agent.after_convergence` applies (set by the trainer).
     switched: bool,
-    /// The averaged acting network (`agent.act_average`); `None`: the
-    /// online network acts.
+    /// The moving average of the online network (`agent.act_average` or
+    /// `agent.eval_average`); `None` without either.
     pub(crate) average: Option<QNetwork>,
 }
 
@@ -443,7 +462,7 @@ impl Agent {
             last_random: false,
             mean_hold: cfg.exploration.mean_hold(),
             switched: false,
-            average: cfg.act_average.map(|_| online_copy),
+            average: cfg.average_tau().map(|_| online_copy),
             cfg,
         })
     }
@@ -468,19 +487,37 @@ impl Agent {
         self.learner.target()
     }
 
-    /// The network whose greedy actions the agent takes: the average of
-    /// `agent.act_average`, else the online network.
+    /// The network whose greedy actions the agent takes in training: the
+    /// average with `agent.act_average`, else the online network.
     pub fn acting(&self) -> &QNetwork {
+        match &self.average {
+            Some(a) if self.cfg.act_average.is_some() => a,
+            _ => &self.learner.online,
+        }
+    }
+
+    /// The network that the greedy evaluations drive and the model files
+    /// hold: the average with `agent.act_average` or `agent.eval_average`,
+    /// else the online network.
+    pub fn evaluated(&self) -> &QNetwork {
         self.average.as_ref().unwrap_or(&self.learner.online)
     }
 
-    /// Swaps `net` into the acting slot (the average, else the online
-    /// network); swapping back restores the agent.
-    pub(crate) fn swap_acting(&mut self, net: &mut QNetwork) {
+    /// Swaps `net` into the evaluated slot ([`Self::evaluated`]); swapping
+    /// back restores the agent.
+    pub(crate) fn swap_evaluated(&mut self, net: &mut QNetwork) {
         match self.average.as_mut() {
             Some(a) => std::mem::swap(a, net),
             None => std::mem::swap(&mut self.learner.online, net),
         }
+    }
+
+    /// The greedy action of [`Self::evaluated`] (first maximum on ties).
+    pub fn greedy_evaluated(&mut self, state: &[f32]) -> Result<usize, RlError> {
+        self.check_state(state)?;
+        let net = self.average.as_ref().unwrap_or(&self.learner.online);
+        net.q_single(state, &mut self.single, &mut self.q);
+        Ok(first_max(&self.q))
     }
 
     /// The replay buffer.
@@ -593,7 +630,10 @@ impl Agent {
     /// Q-values of one state (a view valid until the next call).
     pub fn q_values(&mut self, state: &[f32]) -> Result<&[f32], RlError> {
         self.check_state(state)?;
-        let net = self.average.as_ref().unwrap_or(&self.learner.online);
+        let net = match &self.average {
+            Some(a) if self.cfg.act_average.is_some() => a,
+            _ => &self.learner.online,
+        };
         net.q_single(state, &mut self.single, &mut self.q);
         Ok(&self.q)
     }
@@ -601,13 +641,7 @@ impl Agent {
     /// The greedy action (first maximum on ties); no randomness.
     pub fn greedy(&mut self, state: &[f32]) -> Result<usize, RlError> {
         let q = self.q_values(state)?;
-        let mut best = 0;
-        for (i, &v) in q.iter().enumerate() {
-            if v > q[best] {
-                best = i;
-            }
-        }
-        Ok(best)
+        Ok(first_max(q))
     }
 
     /// An epsilon-greedy action at the current epsilon.
@@ -770,7 +804,7 @@ impl Agent {
         }
         self.replay
             .update_priorities(&self.batch.indices, self.learner.td_abs())?;
-        if let (Some(avg), Some(tau)) = (self.average.as_mut(), self.cfg.act_average) {
+        if let (Some(avg), Some(tau)) = (self.average.as_mut(), self.cfg.average_tau()) {
             avg.blend_towards(&self.learner.online, tau as f32);
         }
         if self.counters.learn_steps % self.target_update_every_now() == 0 {
@@ -801,6 +835,17 @@ impl Agent {
         }
         self.held = None;
     }
+}
+
+/// Index of the first largest value.
+fn first_max(q: &[f32]) -> usize {
+    let mut best = 0;
+    for (i, &v) in q.iter().enumerate() {
+        if v > q[best] {
+            best = i;
+        }
+    }
+    best
 }
 
 #[cfg(test)]

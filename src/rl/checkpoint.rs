@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | `online.fc1.weight`, `online.fc1.bias`, `online.fc2.*`, `online.value.*`, `online.advantage.*` (dueling) or `online.out.*` (plain) | F32 | PyTorch `nn.Linear` |
 //! | `target.*` | F32 | same |
-//! | `average.*` (with `agent.act_average` only) | F32 | same: the averaged acting network |
+//! | `average.*` (with `agent.act_average` or `agent.eval_average` only) | F32 | same: the moving average of the online network |
 //! | `adam.exp_avg.*`, `adam.exp_avg_sq.*` | F32 | same (PyTorch's state names) |
 //! | `best.*` (once a greedy run reached the goal) | F32 | same: the network of `Trainer::best` |
 //! | `replay.states`, `replay.next_states` | F32 | `[capacity, state_dim]` |
@@ -346,7 +346,7 @@ pub(crate) struct Saved<'a> {
     pub agent: &'a Agent,
     pub records: &'a [EpisodeRecord],
     pub evals: &'a [EvalPoint],
-    /// The best greedy evaluation and its acting network's parameters.
+    /// The best greedy evaluation and its evaluated network's parameters.
     pub best: Option<&'a (EvalPoint, Vec<f32>)>,
 }
 
@@ -555,7 +555,7 @@ pub(crate) fn load_trainer(path: &Path) -> Result<Restored, RlError> {
     Ok(Restored { cfg, task: state.task, agent, records: state.records, evals: state.evals, best })
 }
 
-/// Writes a network (the acting one) with its configuration, as `online.*`
+/// Writes a network (the evaluated one) with its configuration, as `online.*`
 /// (see the module docs).
 pub(crate) fn save_model(net: &QNetwork, cfg: &RlConfig, path: &Path) -> Result<(), RlError> {
     let shape = *net.shape();
@@ -574,7 +574,8 @@ pub(crate) fn save_model(net: &QNetwork, cfg: &RlConfig, path: &Path) -> Result<
 }
 
 /// Reads the network and configuration from a model file or a checkpoint:
-/// a checkpoint's acting network, its `average.*` with `agent.act_average`.
+/// a checkpoint's evaluated network, its `average.*` with `agent.act_average`
+/// or `agent.eval_average`.
 pub(crate) fn load_network(path: &Path) -> Result<(QNetwork, RlConfig), RlError> {
     let bytes = read_file(path)?;
     let f = Loaded::parse(path, &bytes)?;
@@ -585,8 +586,8 @@ pub(crate) fn load_network(path: &Path) -> Result<(QNetwork, RlConfig), RlError>
     let cfg = f.config()?;
     let shape = cfg.agent.shape(cfg.state.dim(), cfg.actions.len());
     let mut params = vec![0.0f32; shape.param_count()];
-    let acting = if format == CHECKPOINT_FORMAT && cfg.agent.act_average.is_some() { "average" } else { "online" };
-    f.network(acting, &shape, &mut params)?;
+    let evaluated = if format == CHECKPOINT_FORMAT && cfg.agent.average_tau().is_some() { "average" } else { "online" };
+    f.network(evaluated, &shape, &mut params)?;
     let net = QNetwork::from_params(shape, params).ok_or_else(|| ck_err(path, "parameter count"))?;
     Ok((net, cfg))
 }

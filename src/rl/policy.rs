@@ -43,9 +43,9 @@ impl Policy {
         Self::from_network(net, cfg)
     }
 
-    /// The current acting network of an agent ([`Agent::acting`]).
+    /// The current evaluated network of an agent ([`Agent::evaluated`]).
     pub fn from_agent(agent: &Agent, cfg: &RlConfig) -> Result<Self, RlError> {
-        Self::from_network(agent.acting().clone(), cfg.clone())
+        Self::from_network(agent.evaluated().clone(), cfg.clone())
     }
 
     fn from_network(net: QNetwork, config: RlConfig) -> Result<Self, RlError> {

@@ -36,7 +36,7 @@ pub struct Trainer {
     shaping_field: Option<Arc<GeodesicField>>,
     /// Greedy runs made during training, in order.
     evals: Vec<EvalPoint>,
-    /// The best of them and its acting network's parameters ([`Agent::acting`]).
+    /// The best of them and its evaluated network's parameters ([`Agent::evaluated`]).
     best: Option<(EvalPoint, Vec<f32>)>,
 }
 
@@ -124,13 +124,14 @@ impl Trainer {
         super::checkpoint::save_trainer(&saved, path)
     }
 
-    /// Writes the acting network alone (for `navigate_node` and PyTorch):
-    /// the online network, or its average with `agent.act_average`.
+    /// Writes the evaluated network alone (for `navigate_node` and PyTorch):
+    /// the online network, or its average with `agent.act_average` or
+    /// `agent.eval_average` ([`Agent::evaluated`]).
     pub fn save_model(&self, path: &Path) -> Result<(), RlError> {
-        super::checkpoint::save_model(self.agent.acting(), &self.cfg, path)
+        super::checkpoint::save_model(self.agent.evaluated(), &self.cfg, path)
     }
 
-    /// Writes the network of [`Self::best`] (the acting network when no
+    /// Writes the network of [`Self::best`] (the evaluated network when no
     /// greedy run has reached the goal yet); `true` when it was the best one.
     pub fn save_best_model(&self, path: &Path) -> Result<bool, RlError> {
         match &self.best {
@@ -158,7 +159,7 @@ impl Trainer {
         self.best.as_ref().map(|(p, _)| p)
     }
 
-    /// [`Self::evaluate`] with the network of [`Self::best`] (the acting
+    /// [`Self::evaluate`] with the network of [`Self::best`] (the evaluated
     /// network when there is none); the agent is left as it was.
     pub fn evaluate_best<E: RobotEnv + ?Sized>(&mut self, env: &mut E) -> Result<EvalResult, RlError> {
         let Some((_, params)) = &self.best else {
@@ -166,9 +167,9 @@ impl Trainer {
         };
         let mut net = QNetwork::from_params(*self.agent.shape(), params.clone())
             .ok_or_else(|| RlError::config("best network", params.len(), "does not fit the agent's shape"))?;
-        self.agent.swap_acting(&mut net);
+        self.agent.swap_evaluated(&mut net);
         let result = self.evaluate(env);
-        self.agent.swap_acting(&mut net);
+        self.agent.swap_evaluated(&mut net);
         result
     }
 
@@ -215,7 +216,7 @@ impl Trainer {
         }
         let best = point.beats(fewest_goal_steps(&self.evals), self.cfg.trainer.keep_within);
         if best {
-            self.best = Some((point.clone(), self.agent.acting().params().to_vec()));
+            self.best = Some((point.clone(), self.agent.evaluated().params().to_vec()));
         }
         self.evals.push(point);
         Ok(best)
@@ -492,7 +493,7 @@ impl Trainer {
         let (mut steps, mut ret, mut len) = (0u32, 0.0f64, 0.0f64);
         let mut outcome = Outcome::Timeout;
         while steps < self.task.max_steps {
-            let a = self.agent.greedy(&self.state)?;
+            let a = self.agent.greedy_evaluated(&self.state)?;
             let (v, w) = self.logic.actions().command(a)?;
             let obs = env.step(v, w)?;
             let f = self.logic.observe(&obs, goal, &mut self.state)?;

@@ -257,12 +257,13 @@ fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
     a.online().q_single(&s, &mut sc, &mut q_online);
     assert_ne!(q_avg, q_online);
     assert_eq!(a.q_values(&s).unwrap(), &q_avg[..]);
-    // The acting slot swaps in and out (the trainer's kept network).
+    assert_eq!(a.evaluated().params(), &acting[..], "the average is also what is evaluated");
+    // The evaluated slot swaps in and out (the trainer's kept network).
     let mut other = QNetwork::from_params(*a.shape(), vec![0.5; online.len()]).unwrap();
-    a.swap_acting(&mut other);
+    a.swap_evaluated(&mut other);
     assert!(a.acting().params().iter().all(|&p| p == 0.5));
     assert_eq!(a.online().params(), &online[..], "the online network stays");
-    a.swap_acting(&mut other);
+    a.swap_evaluated(&mut other);
     assert_eq!(a.acting().params(), &acting[..]);
     // Without the option the online network acts.
     let plain = Agent::new(small(Algorithm::ProDueling), 3, 2).unwrap();
@@ -270,7 +271,40 @@ fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
     for bad in [0.0, 1.5, -0.1, f64::NAN] {
         let e = Agent::new(AgentConfig { act_average: Some(bad), ..Default::default() }, 3, 2).unwrap_err();
         assert!(e.to_string().contains("agent.act_average"), "{e}");
+        let e = Agent::new(AgentConfig { eval_average: Some(bad), ..Default::default() }, 3, 2).unwrap_err();
+        assert!(e.to_string().contains("agent.eval_average"), "{e}");
     }
+    let both = AgentConfig { act_average: Some(0.1), eval_average: Some(0.1), ..Default::default() };
+    assert!(Agent::new(both, 3, 2).unwrap_err().to_string().contains("cannot go with agent.act_average"));
+}
+
+#[test]
+fn an_evaluated_average_leaves_the_acting_network_online() {
+    let cfg = AgentConfig { eval_average: Some(0.25), ..small(Algorithm::ProDueling) };
+    let mut a = Agent::new(cfg, 3, 2).unwrap();
+    let s = [0.1f32, 0.2, 0.3];
+    for k in 0..8 {
+        a.observe(&s, k % 2, 1.0, &s, false).unwrap();
+    }
+    let before = a.evaluated().params().to_vec();
+    a.learn().unwrap().unwrap();
+    let online = a.online().params().to_vec();
+    let evaluated = a.evaluated().params().to_vec();
+    for i in 0..before.len() {
+        let want = before[i] + 0.25 * (online[i] - before[i]);
+        assert!((evaluated[i] - want).abs() <= 1e-6 * (1.0 + want.abs()), "param {i}: {} vs {want}", evaluated[i]);
+    }
+    assert_ne!(online, evaluated);
+    assert!(std::ptr::eq(a.acting(), a.online()), "training acts with the online network");
+    let mut sc = SingleScratch::new(a.shape());
+    let (mut q_avg, mut q_online) = (vec![0.0; 2], vec![0.0; 2]);
+    a.evaluated().q_single(&s, &mut sc, &mut q_avg);
+    a.online().q_single(&s, &mut sc, &mut q_online);
+    assert_ne!(q_avg, q_online);
+    assert_eq!(a.q_values(&s).unwrap(), &q_online[..]);
+    let first_max = |q: &[f32]| if q[1] > q[0] { 1 } else { 0 };
+    assert_eq!(a.greedy(&s).unwrap(), first_max(&q_online));
+    assert_eq!(a.greedy_evaluated(&s).unwrap(), first_max(&q_avg));
 }
 
 #[test]

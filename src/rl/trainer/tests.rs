@@ -382,7 +382,7 @@ fn an_averaged_run_keeps_and_saves_its_acting_network() {
     cfg.trainer.eval_every = 1;
     let mut tr = Trainer::new(cfg, small_task()).unwrap();
     tr.run(&mut small_env(), 4, &mut |_| Ok(()), None).unwrap();
-    let acting = tr.agent().acting().params().to_vec();
+    let acting = tr.agent().evaluated().params().to_vec();
     assert_ne!(&acting[..], tr.agent().online().params(), "the average lags the online network");
     let (model, ck) = (dir.join("model.safetensors"), dir.join("ck.safetensors"));
     tr.save_model(&model).unwrap();
@@ -397,9 +397,33 @@ fn an_averaged_run_keeps_and_saves_its_acting_network() {
     let mut one = Trainer::new(one.cfg.clone(), one.task).unwrap();
     let mut env = KinematicEnv::new(3.0, vec![]);
     one.run(&mut env, 12, &mut |_| Ok(()), None).unwrap();
-    assert_ne!(one.agent().acting().params(), one.agent().online().params());
+    assert_ne!(one.agent().evaluated().params(), one.agent().online().params());
     assert!(one.periodic_eval(&mut env).unwrap(), "a one-step goal is kept: {:?}", one.evals());
-    assert_eq!(&one.best.as_ref().unwrap().1[..], one.agent().acting().params());
+    assert_eq!(&one.best.as_ref().unwrap().1[..], one.agent().evaluated().params());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `eval_average` changes what is evaluated and kept, not what is learnt:
+/// in a noiseless world the training episodes are those of a run without it.
+#[test]
+fn an_evaluated_average_is_kept_without_changing_the_training() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.trainer.eval_every = 2;
+    let mut plain = Trainer::new(cfg.clone(), small_task()).unwrap();
+    cfg.agent.eval_average = Some(0.05);
+    let mut averaged = Trainer::new(cfg, small_task()).unwrap();
+    plain.run(&mut small_env(), 8, &mut |_| Ok(()), None).unwrap();
+    averaged.run(&mut small_env(), 8, &mut |_| Ok(()), None).unwrap();
+    assert_eq!(strip(plain.records()), strip(averaged.records()));
+    assert_eq!(plain.agent().online().params(), averaged.agent().online().params());
+    let (p, a) = (plain.agent(), averaged.agent());
+    assert_ne!(a.evaluated().params(), a.online().params());
+    assert!(std::ptr::eq(p.evaluated(), p.online()));
+    let dir = temp_dir("eval_average");
+    let model = dir.join("model.safetensors");
+    averaged.save_model(&model).unwrap();
+    let (net, _) = crate::rl::checkpoint::load_network(&model).unwrap();
+    assert_eq!(net.params(), averaged.agent().evaluated().params());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
