@@ -17,7 +17,7 @@
 //! All randomness (network initialisation, exploration, replay sampling)
 //! comes from one `ChaCha8Rng` owned by the agent and seeded from the config.
 
-use super::learner::{LearnStats, Learner, LearnerConfig, LossKind};
+use super::learner::{argmax, LearnStats, Learner, LearnerConfig, LossKind};
 use super::network::{AdamConfig, Aggregation, Head, NetworkShape, QNetwork, SingleScratch};
 use super::nstep::NStepQueue;
 use super::replay::{Batch, Replay, ReplayConfig, Transition};
@@ -517,7 +517,7 @@ impl Agent {
         self.check_state(state)?;
         let net = self.average.as_ref().unwrap_or(&self.learner.online);
         net.q_single(state, &mut self.single, &mut self.q);
-        Ok(first_max(&self.q))
+        Ok(argmax(&self.q))
     }
 
     /// The replay buffer.
@@ -641,7 +641,7 @@ impl Agent {
     /// The greedy action (first maximum on ties); no randomness.
     pub fn greedy(&mut self, state: &[f32]) -> Result<usize, RlError> {
         let q = self.q_values(state)?;
-        Ok(first_max(q))
+        Ok(argmax(q))
     }
 
     /// An epsilon-greedy action at the current epsilon.
@@ -835,17 +835,6 @@ impl Agent {
         }
         self.held = None;
     }
-}
-
-/// Index of the first largest value.
-fn first_max(q: &[f32]) -> usize {
-    let mut best = 0;
-    for (i, &v) in q.iter().enumerate() {
-        if v > q[best] {
-            best = i;
-        }
-    }
-    best
 }
 
 #[cfg(test)]

@@ -59,7 +59,9 @@ pub struct Learner {
     td_abs: Vec<f32>,
 }
 
-fn argmax(q: &[f32]) -> usize {
+/// Index of the first largest value (the greedy action; ties go to the
+/// lower index).
+pub(crate) fn argmax(q: &[f32]) -> usize {
     let mut best = 0;
     for (i, &v) in q.iter().enumerate() {
         if v > q[best] {

@@ -233,23 +233,31 @@ fn one_step_is_n_step_one() {
     assert_eq!(stored(&a), vec![(0.0, 1, 2.0, 1.0, 0, 1)]);
 }
 
-#[test]
-fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
-    let cfg = AgentConfig { act_average: Some(0.25), ..small(Algorithm::ProDueling) };
+/// An agent with a moving average of weight 0.25 after one learning step,
+/// checked to have moved a quarter of the way to the online network, and
+/// the state it learnt on.
+fn one_averaged_step(cfg: AgentConfig) -> (Agent, [f32; 3]) {
     let mut a = Agent::new(cfg, 3, 2).unwrap();
-    assert_eq!(a.acting().params(), a.online().params(), "the average starts as the online network");
+    assert_eq!(a.evaluated().params(), a.online().params(), "the average starts as the online network");
     let s = [0.1f32, 0.2, 0.3];
     for k in 0..8 {
         a.observe(&s, k % 2, 1.0, &s, false).unwrap();
     }
-    let before = a.acting().params().to_vec();
+    let before = a.evaluated().params().to_vec();
     a.learn().unwrap().unwrap();
-    let (online, acting) = (a.online().params().to_vec(), a.acting().params().to_vec());
+    let (online, average) = (a.online().params(), a.evaluated().params());
     for i in 0..before.len() {
         let want = before[i] + 0.25 * (online[i] - before[i]);
-        assert!((acting[i] - want).abs() <= 1e-6 * (1.0 + want.abs()), "param {i}: {} vs {want}", acting[i]);
+        assert!((average[i] - want).abs() <= 1e-6 * (1.0 + want.abs()), "param {i}: {} vs {want}", average[i]);
     }
-    assert_ne!(online, acting);
+    assert_ne!(online, average);
+    (a, s)
+}
+
+#[test]
+fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
+    let (mut a, s) = one_averaged_step(AgentConfig { act_average: Some(0.25), ..small(Algorithm::ProDueling) });
+    let (online, acting) = (a.online().params().to_vec(), a.acting().params().to_vec());
     // Greedy actions and Q-values are the average's, not the online network's.
     let mut sc = SingleScratch::new(a.shape());
     let (mut q_avg, mut q_online) = (vec![0.0; 2], vec![0.0; 2]);
@@ -280,21 +288,7 @@ fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
 
 #[test]
 fn an_evaluated_average_leaves_the_acting_network_online() {
-    let cfg = AgentConfig { eval_average: Some(0.25), ..small(Algorithm::ProDueling) };
-    let mut a = Agent::new(cfg, 3, 2).unwrap();
-    let s = [0.1f32, 0.2, 0.3];
-    for k in 0..8 {
-        a.observe(&s, k % 2, 1.0, &s, false).unwrap();
-    }
-    let before = a.evaluated().params().to_vec();
-    a.learn().unwrap().unwrap();
-    let online = a.online().params().to_vec();
-    let evaluated = a.evaluated().params().to_vec();
-    for i in 0..before.len() {
-        let want = before[i] + 0.25 * (online[i] - before[i]);
-        assert!((evaluated[i] - want).abs() <= 1e-6 * (1.0 + want.abs()), "param {i}: {} vs {want}", evaluated[i]);
-    }
-    assert_ne!(online, evaluated);
+    let (mut a, s) = one_averaged_step(AgentConfig { eval_average: Some(0.25), ..small(Algorithm::ProDueling) });
     assert!(std::ptr::eq(a.acting(), a.online()), "training acts with the online network");
     let mut sc = SingleScratch::new(a.shape());
     let (mut q_avg, mut q_online) = (vec![0.0; 2], vec![0.0; 2]);
