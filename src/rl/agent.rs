@@ -440,7 +440,7 @@ impl Agent {
     /// checkpoint loading, which then overwrites the state).
     pub(crate) fn assemble(cfg: AgentConfig, online: QNetwork, rng: ChaCha8Rng) -> Result<Self, RlError> {
         let shape = *online.shape();
-        let online_copy = online.clone();
+        let average = cfg.average_tau().map(|_| online.clone());
         let lcfg = LearnerConfig {
             gamma: cfg.gamma,
             loss: cfg.loss,
@@ -462,7 +462,7 @@ impl Agent {
             last_random: false,
             mean_hold: cfg.exploration.mean_hold(),
             switched: false,
-            average: cfg.average_tau().map(|_| online_copy),
+            average,
             cfg,
         })
     }
@@ -490,9 +490,10 @@ impl Agent {
     /// The network whose greedy actions the agent takes in training: the
     /// average with `agent.act_average`, else the online network.
     pub fn acting(&self) -> &QNetwork {
-        match &self.average {
-            Some(a) if self.cfg.act_average.is_some() => a,
-            _ => &self.learner.online,
+        if self.cfg.act_average.is_some() {
+            self.evaluated()
+        } else {
+            &self.learner.online
         }
     }
 
@@ -514,10 +515,7 @@ impl Agent {
 
     /// The greedy action of [`Self::evaluated`] (first maximum on ties).
     pub fn greedy_evaluated(&mut self, state: &[f32]) -> Result<usize, RlError> {
-        self.check_state(state)?;
-        let net = self.average.as_ref().unwrap_or(&self.learner.online);
-        net.q_single(state, &mut self.single, &mut self.q);
-        Ok(argmax(&self.q))
+        Ok(argmax(self.q_of(state, true)?))
     }
 
     /// The replay buffer.
@@ -629,9 +627,14 @@ impl Agent {
 
     /// Q-values of one state (a view valid until the next call).
     pub fn q_values(&mut self, state: &[f32]) -> Result<&[f32], RlError> {
+        self.q_of(state, false)
+    }
+
+    /// Q-values of [`Self::evaluated`] (`evaluated`) or [`Self::acting`].
+    fn q_of(&mut self, state: &[f32], evaluated: bool) -> Result<&[f32], RlError> {
         self.check_state(state)?;
         let net = match &self.average {
-            Some(a) if self.cfg.act_average.is_some() => a,
+            Some(a) if evaluated || self.cfg.act_average.is_some() => a,
             _ => &self.learner.online,
         };
         net.q_single(state, &mut self.single, &mut self.q);
