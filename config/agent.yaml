@@ -45,7 +45,8 @@ agent:
                                #   acts with the online network); null: the online network is kept
   after_convergence:           # NOT THE PAPER'S (none): values that replace the ones above from the episode after
                                #   the run's first goal on (from_goals); also learning_rate, gradient_steps,
-                               #   epsilon_end (for exploration.end), n_step_cut and double_dqn; null: none, the paper's
+                               #   epsilon_end (for exploration.end), temperature (exploration.temperature),
+                               #   n_step_cut and double_dqn; null: none, the paper's
     n_step: 5                  #   5-step returns from then on ...
     target_update_every: 500   #   ... and a target copy every 500 learning steps: fewer dips after converging
     from_goals: 1              #   switch after the run's 1st goal; null: once 18 of 20 episodes in a row reached
@@ -72,6 +73,8 @@ agent:
     hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays
                                #   the share of exploratory steps (false: Dabney et al.'s epsilon per start)
     hold_until_goals: null     # hold only until this many training episodes reached the goal (null: always)
+    temperature: null          # exploratory actions drawn from softmax(Q / T) of the acting network, not uniformly
+                               #   (Boltzmann exploration; null: uniform, the paper's; measured, not shipped, README)
 
 state:
   sectors: 12                  # 12 sector minima ...

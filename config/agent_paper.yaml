@@ -37,8 +37,8 @@ agent:
   double_dqn: false            # the paper has none
   act_average: null            # weight of the acting network's moving average; null: the online network acts
   eval_average: null           # the same average for the evaluations and the kept model only; null: none
-  after_convergence: null      # {n_step, target_update_every, learning_rate, gradient_steps, epsilon_end, n_step_cut, double_dqn, from_goals}: values that
-                               #   replace the ones above (epsilon_end: exploration.end) after the run's from_goals-th goal, or
+  after_convergence: null      # {n_step, target_update_every, learning_rate, gradient_steps, epsilon_end, temperature, n_step_cut, double_dqn, from_goals}: values that
+                               #   replace the ones above (epsilon_end, temperature: exploration's) after the run's from_goals-th goal, or
                                #   once 18 of 20 training episodes in a row reached the goal (not in the paper, README)
   replay:
     capacity: 10000            # Table II
@@ -62,6 +62,8 @@ agent:
     hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays
                                #   the share of exploratory steps (false: Dabney et al.'s epsilon per start)
     hold_until_goals: null     # hold only until this many training episodes reached the goal (null: always)
+    temperature: null          # exploratory actions drawn from softmax(Q / T) of the acting network, not uniformly
+                               #   (Boltzmann exploration; null: uniform, the paper's; measured, not shipped, README)
 
 state:
   sectors: 12                  # 12 sector minima ...

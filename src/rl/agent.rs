@@ -17,7 +17,7 @@
 //! All randomness (network initialisation, exploration, replay sampling)
 //! comes from one `ChaCha8Rng` owned by the agent and seeded from the config.
 
-use super::learner::{argmax, LearnStats, Learner, LearnerConfig, LossKind};
+use super::learner::{argmax, boltzmann_pick, LearnStats, Learner, LearnerConfig, LossKind};
 use super::network::{AdamConfig, Aggregation, Head, NetworkShape, QNetwork, SingleScratch};
 use super::nstep::NStepQueue;
 use super::replay::{Batch, Replay, ReplayConfig, Transition};
@@ -214,6 +214,8 @@ pub struct AfterConvergence {
     pub n_step_cut: Option<NStepCut>,
     /// `agent.double_dqn` from then on.
     pub double_dqn: Option<bool>,
+    /// `agent.exploration.temperature` from then on.
+    pub temperature: Option<f64>,
 }
 
 impl Default for AgentConfig {
@@ -326,6 +328,9 @@ impl AgentConfig {
             }
             if let Some(e) = a.epsilon_end.filter(|e| !(0.0..=1.0).contains(e)) {
                 return Err(RlError::config("agent.after_convergence.epsilon_end", e, "must be in [0, 1]"));
+            }
+            if let Some(t) = a.temperature.filter(|t| !(t.is_finite() && *t > 0.0)) {
+                return Err(RlError::config("agent.after_convergence.temperature", t, "must be a number > 0"));
             }
         }
         self.replay.validate()?;
@@ -662,7 +667,7 @@ impl Agent {
             self.epsilon()
         };
         if self.rng.gen::<f64>() < eps {
-            let a = self.rng.gen_range(0..self.shape().actions);
+            let a = self.exploratory_action(state)?;
             if holds {
                 let n = self.cfg.exploration.hold_steps(self.rng.gen::<f64>());
                 self.held = (n > 1).then(|| (a, n - 1));
@@ -672,6 +677,17 @@ impl Agent {
             self.last_random = false;
             self.greedy(state)
         }
+    }
+
+    /// An exploratory action: uniform, or drawn from the acting network's
+    /// Boltzmann distribution at `exploration.temperature` (one draw of the
+    /// RNG either way).
+    fn exploratory_action(&mut self, state: &[f32]) -> Result<usize, RlError> {
+        let Some(t) = self.after().temperature.or(self.cfg.exploration.temperature) else {
+            return Ok(self.rng.gen_range(0..self.shape().actions));
+        };
+        let u = self.rng.gen::<f64>();
+        Ok(boltzmann_pick(self.q_values(state)?, t, u))
     }
 
     /// Whether the last action of [`Self::act`] was random (an epsilon draw,

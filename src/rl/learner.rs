@@ -71,6 +71,23 @@ pub(crate) fn argmax(q: &[f32]) -> usize {
     best
 }
 
+/// The action whose cumulative Boltzmann weight `exp((q - max q) / t)`
+/// first exceeds `u` (in `[0, 1)`) of the total: a draw from the softmax of
+/// `q / t`, stable for any `q` (the largest weight is 1).
+pub(crate) fn boltzmann_pick(q: &[f32], t: f64, u: f64) -> usize {
+    let top = q[argmax(q)] as f64;
+    let weight = |v: f32| ((v as f64 - top) / t).exp();
+    let total: f64 = q.iter().map(|&v| weight(v)).sum();
+    let mut acc = 0.0;
+    for (i, &v) in q.iter().enumerate() {
+        acc += weight(v);
+        if u * total < acc {
+            return i;
+        }
+    }
+    argmax(q)
+}
+
 impl Learner {
     /// A learner whose target starts as a copy of `online`.
     pub fn new(cfg: LearnerConfig, online: QNetwork, batch_size: usize) -> Self {
@@ -284,6 +301,30 @@ mod tests {
             b.weights[i] = rng.gen_range(0.2..1.0);
         }
         b
+    }
+
+    #[test]
+    fn boltzmann_picks_follow_the_softmax_and_its_limits() {
+        let q = [0.0f32, 1.0, -50.0, 1.0, 0.5];
+        // Cold: the two best actions share the draws; warm: the draws' quantiles.
+        for (u, a) in [(0.0, 1), (0.49, 1), (0.51, 3), (0.999, 3)] {
+            assert_eq!(boltzmann_pick(&q, 1e-4, u), a);
+        }
+        let w: Vec<f64> = q.iter().map(|&v| (v as f64 - 1.0).exp()).collect();
+        let total: f64 = w.iter().sum();
+        let mut edge = 0.0;
+        for (i, wi) in w.iter().enumerate().filter(|(i, _)| *i != 2) {
+            assert_eq!(boltzmann_pick(&q, 1.0, (edge + 1e-9) / total), i, "just above the lower edge");
+            edge += wi;
+            if i == 1 {
+                edge += w[2];
+            }
+            assert_eq!(boltzmann_pick(&q, 1.0, (edge - 1e-9) / total), i, "just below the upper edge");
+        }
+        // Action 2 is 51 units worse: its weight e^-51 is never drawn in practice.
+        assert!((0..1000).all(|k| boltzmann_pick(&q, 1.0, k as f64 / 1000.0) != 2));
+        // Large values do not overflow.
+        assert_eq!(boltzmann_pick(&[1e30, 0.0], 1e-3, 0.5), 0);
     }
 
     /// The analytic gradient agrees with central finite differences of the

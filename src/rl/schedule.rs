@@ -74,6 +74,15 @@ pub struct EpsilonSchedule {
     /// reached the goal, plain epsilon-greedy after (default `null`: for
     /// the whole run). The trainer decides at each episode's start.
     pub hold_until_goals: Option<u32>,
+    /// Temperature `T` of the exploratory draw (default `null`: uniform over
+    /// the actions, the paper's epsilon-greedy). When set, an exploratory
+    /// action is drawn with probability proportional to `exp(Q(s, a) / T)`
+    /// of the acting network (Boltzmann exploration, Sutton and Barto 2018,
+    /// section 2.8, inside epsilon-greedy): epsilon stays the share of
+    /// exploratory steps, and the actions that the network already knows to
+    /// be bad (into a wall) are drawn less. `T` is in the learning's units
+    /// (`reward.scale`). Not in the paper.
+    pub temperature: Option<f64>,
 }
 
 impl Default for EpsilonSchedule {
@@ -91,6 +100,7 @@ impl Default for EpsilonSchedule {
             hold_exponent: 2.0,
             hold_keeps_share: false,
             hold_until_goals: None,
+            temperature: None,
         }
     }
 }
@@ -207,6 +217,9 @@ impl EpsilonSchedule {
         }
         if self.hold_max == Some(0) {
             return Err(RlError::config("exploration.hold_max", 0, "must be > 0 (null: one step)"));
+        }
+        if let Some(t) = self.temperature.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(RlError::config("exploration.temperature", t, "must be a number > 0 or null"));
         }
         if !(self.hold_exponent.is_finite() && self.hold_exponent > 0.0) {
             return Err(RlError::config("exploration.hold_exponent", self.hold_exponent, "must be a number > 0"));

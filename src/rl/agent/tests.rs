@@ -70,6 +70,52 @@ fn exploratory_actions_are_held_and_an_episode_end_lets_go() {
 }
 
 #[test]
+fn a_temperature_draws_exploratory_actions_by_their_values() {
+    use crate::rl::schedule::EpsilonSchedule;
+    let explore_always = EpsilonSchedule { start: 1.0, end: 1.0, decay: 1.0, ..Default::default() };
+    let after = AfterConvergence { temperature: Some(1.0), ..Default::default() };
+    let cfg = AgentConfig { exploration: explore_always.clone(), after_convergence: Some(after), ..small(Algorithm::ProDueling) };
+    let state = [0.3, -0.8, 0.5];
+    let mut a = Agent::new(cfg.clone(), 3, 5).unwrap();
+    let q: Vec<f64> = a.q_values(&state).unwrap().iter().map(|&v| v as f64).collect();
+    let spread = q.iter().cloned().fold(f64::MIN, f64::max) - q.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(spread > 1e-3, "an untrained network still tells its actions apart: {q:?}");
+    // A temperature of a third of the spread: the best action is drawn
+    // e^3 = 20 times as often as the worst.
+    let t = spread / 3.0;
+    a.cfg.after_convergence = Some(AfterConvergence { temperature: Some(t), ..after });
+    let shares = |a: &mut Agent| {
+        let mut n = [0usize; 5];
+        for _ in 0..20_000 {
+            n[a.act(&state).unwrap()] += 1;
+            assert!(a.last_action_random());
+        }
+        n.map(|k| k as f64 / 20_000.0)
+    };
+    for share in shares(&mut a) {
+        assert!((share - 0.2).abs() < 0.015, "uniform before the switch: {share}");
+    }
+    a.set_switched(true);
+    let total: f64 = q.iter().map(|v| (v / t).exp()).sum();
+    for (share, v) in shares(&mut a).iter().zip(&q) {
+        let expected = (v / t).exp() / total;
+        assert!((share - expected).abs() < 0.015, "share {share}, Boltzmann {expected}");
+    }
+    // The same temperature for the whole run (exploration.temperature).
+    let whole = EpsilonSchedule { temperature: Some(t), ..explore_always };
+    let mut b = Agent::new(AgentConfig { exploration: whole.clone(), after_convergence: None, ..cfg.clone() }, 3, 5).unwrap();
+    let best = argmax(b.q_values(&state).unwrap());
+    let worst = q.iter().enumerate().min_by(|x, y| x.1.total_cmp(y.1)).unwrap().0;
+    let s = shares(&mut b);
+    assert!(s[best] > 10.0 * s[worst], "{s:?}");
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let cfg = AgentConfig { exploration: EpsilonSchedule { temperature: Some(bad), ..whole.clone() }, ..cfg.clone() };
+        let e = Agent::new(cfg, 3, 5).unwrap_err();
+        assert!(e.to_string().contains("exploration.temperature"), "{e}");
+    }
+}
+
+#[test]
 fn learning_waits_for_buffer_and_syncs_target() {
     let mut a = Agent::new(small(Algorithm::ProDueling), 3, 2).unwrap();
     let s = [0.1f32, 0.2, 0.3];
@@ -423,7 +469,7 @@ fn pro_dueling_learns_chain() {
 /// from the episode after the switch on, and nothing before it.
 #[test]
 fn after_convergence_switches_horizon_and_target_period() {
-    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01), from_goals: None, n_step_cut: None, double_dqn: Some(true) };
+    let after = AfterConvergence { n_step: Some(4), target_update_every: Some(3), learning_rate: Some(5e-5), gradient_steps: Some(2), epsilon_end: Some(0.01), from_goals: None, n_step_cut: None, double_dqn: Some(true), temperature: None };
     let exploration = EpsilonSchedule { unit: DecayUnit::Step, decay: 0.5, ..Default::default() };
     let cfg = AgentConfig {
         n_step: 2,
@@ -475,6 +521,7 @@ fn after_convergence_switches_horizon_and_target_period() {
         (AfterConvergence { epsilon_end: Some(1.5), ..after }, "agent.after_convergence.epsilon_end"),
         (AfterConvergence { gradient_steps: Some(0), ..after }, "agent.after_convergence.gradient_steps"),
         (AfterConvergence { from_goals: Some(0), ..after }, "agent.after_convergence.from_goals"),
+        (AfterConvergence { temperature: Some(0.0), ..after }, "agent.after_convergence.temperature"),
     ] {
         let e = Agent::new(AgentConfig { after_convergence: Some(bad), ..cfg.clone() }, 1, 2).unwrap_err();
         assert!(e.to_string().contains(field), "{e}");

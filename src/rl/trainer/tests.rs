@@ -672,7 +672,7 @@ fn holds_end_after_the_goals_asked_for() {
 fn after_convergence_takes_over_and_survives_a_resume() {
     let mut cfg = small_cfg(Algorithm::ProDueling);
     cfg.agent.n_step = 3;
-    cfg.agent.after_convergence = Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(7), learning_rate: Some(2e-4), gradient_steps: Some(2), epsilon_end: Some(0.02), from_goals: None, n_step_cut: None, double_dqn: None });
+    cfg.agent.after_convergence = Some(crate::rl::AfterConvergence { n_step: Some(5), target_update_every: Some(7), learning_rate: Some(2e-4), gradient_steps: Some(2), epsilon_end: Some(0.02), from_goals: None, n_step_cut: None, double_dqn: None, temperature: Some(0.5) });
     cfg.trainer.eval_every = 0;
     let mut t = Trainer::new(cfg.clone(), small_task()).unwrap();
     t.run(&mut small_env(), 20, &mut |_| Ok(()), None).unwrap();
