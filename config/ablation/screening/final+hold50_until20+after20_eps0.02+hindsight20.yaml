@@ -1,0 +1,27 @@
+# Screening row of the README ("What we measured on the way", session 21):
+# final+hold50_until20+after20_eps0.02 with the hindsight rescue kept on until
+# the 20th goal instead of the 1st (trainer.hindsight_until_goals: 20): that
+# row's two trapped U runs reached their first goal and then missed for
+# hundreds of episodes before their 20th, where the rescue no longer acted.
+#   bash scripts/experiment.sh --jobs 2 --algorithms pro_dueling \
+#     --worlds "u_shape mixed2" \
+#     --config config/ablation/screening/final+hold50_until20+after20_eps0.02+hindsight20.yaml --out DIR
+# Keys not given take the built-in defaults, the paper's literal reading.
+agent:
+  gamma: 0.99
+  n_step: 3
+  replay:
+    capacity: 100000
+  exploration:
+    unit: step
+    decay: 0.999
+    hold_max: 50
+    hold_until_goals: 20
+  after_convergence:
+    n_step: 5
+    target_update_every: 500
+    from_goals: 20
+    epsilon_end: 0.02
+trainer:
+  hindsight_until_goals: 20
+  hindsight_after_misses: 100
