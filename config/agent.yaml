@@ -119,3 +119,5 @@ trainer:
                                #   as if the goal had been where it ended (hindsight relabelling, Andrychowicz et
                                #   al. 2017, "final"); a run that finds its goal sooner is untouched.
                                #   hindsight_until_goals: null: never (the paper's)
+  timeout_terminal: false      # true: a timeout's last transition is stored as terminal (no bootstrap past the step
+                               #   limit); false: a truncation (Pardo et al. 2018; ROBOTIS too); measured, README

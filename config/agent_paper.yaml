@@ -102,3 +102,4 @@ trainer:
                                # (null: the whole run)
   hindsight_until_goals: null  # missed episodes stored again with the goal where they ended (HER, Andrychowicz
   hindsight_after_misses: 0    #   et al. 2017) until this many goals, once this many misses in a row; null: never
+  timeout_terminal: false      # true: a timeout's last transition is stored as terminal (not in the paper, README)

@@ -148,6 +148,14 @@ pub struct TrainerConfig {
     /// the first episode on). A rescue for runs caught in the trap that
     /// leaves runs which find the goal sooner as they are.
     pub hindsight_after_misses: u32,
+    /// Store a training episode's last transition at a timeout as terminal,
+    /// so that its target does not bootstrap (default `false`: a timeout is
+    /// a truncation, Pardo et al. 2018, and bootstraps, as in ROBOTIS'
+    /// turtlebot3_machine_learning, which stores the step before it sets
+    /// `done` at the limit). Not in the paper; tried against the
+    /// heading-reward trap, whose value `C / (1 - gamma)` comes from
+    /// bootstrapping past the step limit.
+    pub timeout_terminal: bool,
 }
 
 /// Steps back from a collision to the goal of its hindsight episode
@@ -167,6 +175,7 @@ impl Default for TrainerConfig {
             start_yaw_until_goals: None,
             hindsight_until_goals: None,
             hindsight_after_misses: 0,
+            timeout_terminal: false,
         }
     }
 }

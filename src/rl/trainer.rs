@@ -405,15 +405,18 @@ impl Trainer {
                 trace.push(obs.clone());
                 taken.push(a);
             }
+            // The step limit ends the episode as a terminal one only with
+            // trainer.timeout_terminal; else it is a truncation.
+            let ends = j.terminal.is_some()
+                || (self.cfg.trainer.timeout_terminal && steps + 1 == self.task.max_steps);
             // Shaping: gamma * Phi(s') - Phi(s), Phi = 0 in terminal states.
-            let next_phi = if j.terminal.is_some() { 0.0 } else { self.potential(&obs.pose)? };
+            let next_phi = if ends { 0.0 } else { self.potential(&obs.pose)? };
             let shaped = self.cfg.agent.gamma * next_phi - phi;
             phi = next_phi;
             // The agent learns from scaled rewards; the record keeps paper
             // units and leaves the shaping out.
             let r = ((j.reward + shaped) * self.logic.learning_scale()) as f32;
-            self.agent
-                .observe(&self.state, a, r, &self.next_state, j.terminal.is_some())?;
+            self.agent.observe(&self.state, a, r, &self.next_state, ends)?;
             steps += 1;
             ret += j.reward;
             path_len += dist(&pose, &obs.pose);

@@ -41,7 +41,8 @@ pub struct TransitionStore {
     pub(crate) next_states: Vec<f32>,
     pub(crate) actions: Vec<u8>,
     pub(crate) rewards: Vec<f32>,
-    /// 1 for terminal transitions (goal or collision: no bootstrap), else 0.
+    /// 1 for terminal transitions (goal, collision, or a timeout with
+    /// `trainer.timeout_terminal`: no bootstrap), else 0.
     pub(crate) terminals: Vec<u8>,
     /// Environment steps from `s` to `s'` (1 without n-step returns).
     pub(crate) horizons: Vec<u8>,

@@ -526,12 +526,24 @@ fn episodes_end_and_timeouts_bootstrap() {
     assert_eq!(store.rewards[0], (201.0 * 0.005) as f32);
     // Timeout: a 3-step limit in an open arena.
     let short = Task { start: Pose2::new(0.0, 0.0, 0.0), goal: [1.0, 1.0], max_steps: 3 };
-    let mut tr = Trainer::new(c, short).unwrap();
+    let mut tr = Trainer::new(c.clone(), short).unwrap();
     let rec = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
     assert_eq!((rec.outcome, rec.steps), (Outcome::Timeout, 3));
     assert_eq!(tr.agent().replay().store().terminals[..3], [0, 0, 0]);
     // Chords of arcs of 0.03 m: slightly shorter than 0.09 m when turning.
     assert!(rec.path_length_m > 0.089 && rec.path_length_m <= 0.09 + 1e-9, "{}", rec.path_length_m);
+    // trainer.timeout_terminal: the same episode, its last step terminal
+    // (and with 2-step returns, every step whose return reaches the limit).
+    for (n_step, terminals, horizons) in [(1, [0, 0, 1], [1, 1, 1]), (2, [0, 1, 1], [2, 2, 1])] {
+        let mut c = c.clone();
+        c.trainer.timeout_terminal = true;
+        c.agent.n_step = n_step;
+        let mut tr = Trainer::new(c, short).unwrap();
+        let again = tr.run_episode(&mut KinematicEnv::new(3.0, vec![])).unwrap();
+        assert_eq!((again.outcome, again.steps, again.total_reward), (Outcome::Timeout, 3, rec.total_reward));
+        let store = tr.agent().replay().store();
+        assert_eq!((store.len(), &store.terminals[..3], &store.horizons[..3]), (3, &terminals[..], &horizons[..]), "n_step {n_step}");
+    }
 }
 
 #[test]
