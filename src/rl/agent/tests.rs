@@ -300,15 +300,19 @@ fn one_averaged_step(cfg: AgentConfig) -> (Agent, [f32; 3]) {
     (a, s)
 }
 
+/// Q-values of one state under `net`.
+fn q_of(net: &QNetwork, s: &[f32]) -> Vec<f32> {
+    let mut q = vec![0.0; net.shape().actions];
+    net.q_single(s, &mut SingleScratch::new(net.shape()), &mut q);
+    q
+}
+
 #[test]
 fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
     let (mut a, s) = one_averaged_step(AgentConfig { act_average: Some(0.25), ..small(Algorithm::ProDueling) });
     let (online, acting) = (a.online().params().to_vec(), a.acting().params().to_vec());
     // Greedy actions and Q-values are the average's, not the online network's.
-    let mut sc = SingleScratch::new(a.shape());
-    let (mut q_avg, mut q_online) = (vec![0.0; 2], vec![0.0; 2]);
-    a.acting().q_single(&s, &mut sc, &mut q_avg);
-    a.online().q_single(&s, &mut sc, &mut q_online);
+    let (q_avg, q_online) = (q_of(a.acting(), &s), q_of(a.online(), &s));
     assert_ne!(q_avg, q_online);
     assert_eq!(a.q_values(&s).unwrap(), &q_avg[..]);
     assert_eq!(a.evaluated().params(), &acting[..], "the average is also what is evaluated");
@@ -336,15 +340,11 @@ fn an_averaged_network_acts_and_follows_the_online_one_part_way() {
 fn an_evaluated_average_leaves_the_acting_network_online() {
     let (mut a, s) = one_averaged_step(AgentConfig { eval_average: Some(0.25), ..small(Algorithm::ProDueling) });
     assert!(std::ptr::eq(a.acting(), a.online()), "training acts with the online network");
-    let mut sc = SingleScratch::new(a.shape());
-    let (mut q_avg, mut q_online) = (vec![0.0; 2], vec![0.0; 2]);
-    a.evaluated().q_single(&s, &mut sc, &mut q_avg);
-    a.online().q_single(&s, &mut sc, &mut q_online);
+    let (q_avg, q_online) = (q_of(a.evaluated(), &s), q_of(a.online(), &s));
     assert_ne!(q_avg, q_online);
     assert_eq!(a.q_values(&s).unwrap(), &q_online[..]);
-    let first_max = |q: &[f32]| if q[1] > q[0] { 1 } else { 0 };
-    assert_eq!(a.greedy(&s).unwrap(), first_max(&q_online));
-    assert_eq!(a.greedy_evaluated(&s).unwrap(), first_max(&q_avg));
+    assert_eq!(a.greedy(&s).unwrap(), argmax(&q_online));
+    assert_eq!(a.greedy_evaluated(&s).unwrap(), argmax(&q_avg));
 }
 
 #[test]
