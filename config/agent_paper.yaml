@@ -64,6 +64,8 @@ agent:
     hold_until_goals: null     # hold only until this many training episodes reached the goal (null: always)
     temperature: null          # exploratory actions drawn from softmax(Q / T) of the acting network, not uniformly
                                #   (Boltzmann exploration; null: uniform, the paper's; measured, not shipped, README)
+    late_end: null             # epsilon's floor once late_end_from_goals training episodes reached the goal, in place
+    late_end_from_goals: null  #   of end and after_convergence.epsilon_end (null: no change; not in the paper; README)
 
 state:
   sectors: 12                  # 12 sector minima ...

@@ -420,6 +420,8 @@ pub struct Agent {
     mean_hold: f64,
     /// Whether `agent.after_convergence` applies (set by the trainer).
     switched: bool,
+    /// Whether `exploration.late_end` applies (set by the trainer).
+    late_floor: bool,
     /// The moving average of the online network (`agent.act_average` or
     /// `agent.eval_average`); `None` without either.
     pub(crate) average: Option<QNetwork>,
@@ -464,6 +466,7 @@ impl Agent {
             counters: Counters::default(),
             held: None,
             holds_allowed: true,
+            late_floor: false,
             last_random: false,
             mean_hold: cfg.exploration.mean_hold(),
             switched: false,
@@ -537,7 +540,10 @@ impl Agent {
     pub fn epsilon(&self) -> f64 {
         let c = &self.counters;
         let r = c.exploration_restart.unwrap_or_default();
-        let end = self.after().epsilon_end.unwrap_or(self.cfg.exploration.end);
+        let end = match self.cfg.exploration.late_end.filter(|_| self.late_floor) {
+            Some(late) => late,
+            None => self.after().epsilon_end.unwrap_or(self.cfg.exploration.end),
+        };
         self.cfg.exploration.epsilon_since_to(
             c.exploration_restart.is_some(),
             c.episodes - r.episodes,
@@ -558,6 +564,12 @@ impl Agent {
     /// (`exploration.hold_max`; allowed unless said otherwise).
     pub fn allow_holds(&mut self, allowed: bool) {
         self.holds_allowed = allowed;
+    }
+
+    /// Puts epsilon's floor at `exploration.late_end` (when set) or back
+    /// (the trainer's `exploration.late_end_from_goals`).
+    pub fn use_late_floor(&mut self, late: bool) {
+        self.late_floor = late;
     }
 
     /// Switches `agent.after_convergence` on or off. Call it between

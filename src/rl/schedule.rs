@@ -83,6 +83,16 @@ pub struct EpsilonSchedule {
     /// be bad (into a wall) are drawn less. `T` is in the learning's units
     /// (`reward.scale`). Not in the paper.
     pub temperature: Option<f64>,
+    /// Epsilon's floor once `late_end_from_goals` training episodes have
+    /// reached the goal, in place of [`Self::end`] and of
+    /// `agent.after_convergence.epsilon_end` (default `null`: no change).
+    /// A second, later step than `agent.after_convergence` (which the
+    /// shipped configuration takes at the first goal): a run that has
+    /// picked its way explores less into its walls. Not in the paper.
+    pub late_end: Option<f64>,
+    /// The goals after which [`Self::late_end`] applies; set both or
+    /// neither. The trainer decides at each episode's start.
+    pub late_end_from_goals: Option<u32>,
 }
 
 impl Default for EpsilonSchedule {
@@ -101,6 +111,8 @@ impl Default for EpsilonSchedule {
             hold_keeps_share: false,
             hold_until_goals: None,
             temperature: None,
+            late_end: None,
+            late_end_from_goals: None,
         }
     }
 }
@@ -221,6 +233,19 @@ impl EpsilonSchedule {
         if let Some(t) = self.temperature.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(RlError::config("exploration.temperature", t, "must be a number > 0 or null"));
         }
+        if let Some(e) = self.late_end.filter(|e| !(0.0..=1.0).contains(e)) {
+            return Err(RlError::config("exploration.late_end", e, "must be in [0, 1] or null"));
+        }
+        if self.late_end_from_goals == Some(0) {
+            return Err(RlError::config("exploration.late_end_from_goals", 0, "must be > 0 or null"));
+        }
+        if self.late_end.is_some() != self.late_end_from_goals.is_some() {
+            let (key, value) = match self.late_end {
+                Some(e) => ("exploration.late_end", e.to_string()),
+                None => ("exploration.late_end_from_goals", format!("{:?}", self.late_end_from_goals)),
+            };
+            return Err(RlError::config(key, value, "needs the other of late_end and late_end_from_goals"));
+        }
         if !(self.hold_exponent.is_finite() && self.hold_exponent > 0.0) {
             return Err(RlError::config("exploration.hold_exponent", self.hold_exponent, "must be a number > 0"));
         }
@@ -276,6 +301,22 @@ mod tests {
         assert_eq!(kept.start_probability(1.0), 1.0);
         assert!(EpsilonSchedule { hold_max: Some(0), ..Default::default() }.validate().is_err());
         assert!(EpsilonSchedule { hold_exponent: f64::NAN, ..Default::default() }.validate().is_err());
+    }
+
+    #[test]
+    fn a_late_floor_needs_its_goal_count() {
+        let late = |late_end, late_end_from_goals| EpsilonSchedule { late_end, late_end_from_goals, ..Default::default() };
+        assert!(late(Some(0.02), Some(20)).validate().is_ok());
+        for (bad, key) in [
+            (late(Some(1.5), Some(20)), "exploration.late_end"),
+            (late(Some(f64::NAN), Some(20)), "exploration.late_end"),
+            (late(Some(0.02), Some(0)), "exploration.late_end_from_goals"),
+            (late(Some(0.02), None), "exploration.late_end"),
+            (late(None, Some(20)), "exploration.late_end_from_goals"),
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains(key), "{e}");
+        }
     }
 
     #[test]

@@ -357,6 +357,8 @@ impl Trainer {
                 None => has_converged(&self.records),
             });
         }
+        let late = self.cfg.agent.exploration.late_end_from_goals;
+        self.agent.use_late_floor(late.is_some_and(|n| goals_so_far >= n as usize));
         let epsilon = self.agent.epsilon();
         let mut start = self.task.start;
         let spread = self.cfg.trainer.start_yaw_spread;

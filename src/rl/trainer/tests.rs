@@ -676,6 +676,23 @@ fn holds_end_after_the_goals_asked_for() {
     assert!(t.agent.holds_allowed());
 }
 
+#[test]
+fn the_late_floor_takes_over_at_its_goal() {
+    let mut cfg = small_cfg(Algorithm::ProDueling);
+    cfg.agent.exploration.start = 0.0; // epsilon sits on its floor from the start
+    cfg.agent.exploration.late_end = Some(0.02);
+    cfg.agent.exploration.late_end_from_goals = Some(2);
+    let after = crate::rl::AfterConvergence { epsilon_end: Some(0.1), from_goals: Some(1), ..Default::default() };
+    cfg.agent.after_convergence = Some(after);
+    let mut t = Trainer::new(cfg, small_task()).unwrap();
+    for episodes in 1..=3 {
+        t.run(&mut small_env(), episodes, &mut |_| Ok(()), None).unwrap();
+        t.records[episodes as usize - 1].outcome = Outcome::Goal; // as if it had reached the goal
+    }
+    let floors: Vec<f64> = t.records().iter().map(|r| r.epsilon).collect();
+    assert_eq!(floors, [0.05, 0.1, 0.02], "exploration.end, then after_convergence's, then late_end");
+}
+
 /// `agent.after_convergence` takes over in the episode after the first
 /// converged window, and a run resumed from a checkpoint written after
 /// the switch (5-step transitions in its replay, n_step 3 in its config)
