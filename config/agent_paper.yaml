@@ -85,6 +85,8 @@ reward:
   shaping: none                # none | geodesic: learn from R + gamma*Phi(s') - Phi(s), Phi = -w * (distance
                                #   to the goal round the map's obstacles); Ng et al. 1999; not in the paper
   shaping_weight: 10.0         # w, reward units per metre
+  late_heading: null           # C from the episode after the run's late_heading_from_goals-th goal on (null: C for
+  late_heading_from_goals: null #  the whole run; not in the paper, whose C is any positive integer; README)
 
 actions:                       # Table I
   linear_speed: 0.15           # m/s, constant

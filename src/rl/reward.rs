@@ -104,6 +104,17 @@ pub struct RewardConfig {
     /// Potential per metre of geodesic distance, reward units (default:
     /// `10.0`: 0.3 per 3 cm step of progress along the way round).
     pub shaping_weight: f64,
+    /// `C` from the episode after the run's `late_heading_from_goals`-th
+    /// goal on (default `null`: `heading` for the whole run). Eq. 5 keeps its
+    /// form; only its constant, which the paper does not give, drops once
+    /// the run has found its goal: the heading term leads a run to its first
+    /// goals, and later it pays for long ways that face the goal and for
+    /// waiting in front of a wall. Transitions already stored keep the `C`
+    /// they were judged with. Not in the paper.
+    pub late_heading: Option<f64>,
+    /// The goals after which [`Self::late_heading`] applies; set both or
+    /// neither. The trainer decides at each episode's start.
+    pub late_heading_from_goals: Option<u32>,
 }
 
 /// The laser ranges of the collision test (`min_x < c_o` of Eq. 5).
@@ -149,6 +160,8 @@ impl Default for RewardConfig {
             scale: 0.005,
             shaping: Shaping::None,
             shaping_weight: 10.0,
+            late_heading: None,
+            late_heading_from_goals: None,
         }
     }
 }
@@ -181,6 +194,19 @@ impl RewardConfig {
         }
         if !(self.shaping_weight.is_finite() && self.shaping_weight >= 0.0) {
             return Err(RlError::config("reward.shaping_weight", self.shaping_weight, "must be >= 0"));
+        }
+        if let Some(c) = self.late_heading.filter(|c| !c.is_finite()) {
+            return Err(RlError::config("reward.late_heading", c, "must be finite or null"));
+        }
+        if self.late_heading_from_goals == Some(0) {
+            return Err(RlError::config("reward.late_heading_from_goals", 0, "must be > 0 or null"));
+        }
+        if self.late_heading.is_some() != self.late_heading_from_goals.is_some() {
+            let (key, value) = match self.late_heading {
+                Some(c) => ("reward.late_heading", c.to_string()),
+                None => ("reward.late_heading_from_goals", format!("{:?}", self.late_heading_from_goals)),
+            };
+            return Err(RlError::config(key, value, "needs the other of late_heading and late_heading_from_goals"));
         }
         if !(self.scale.is_finite() && self.scale > 0.0) {
             return Err(RlError::config("reward.scale", self.scale, "must be > 0"));
@@ -263,6 +289,21 @@ mod tests {
         let ahead = Features { min_state: 0.1, ..behind };
         assert_eq!(r.judge(RewardKind::Paper, &ahead, false).terminal, Some(Outcome::Collision));
         assert_eq!(serde_yaml_ng::from_str::<RewardConfig>("collision_rays: state").unwrap().collision_rays, CollisionRays::State);
+    }
+
+    #[test]
+    fn a_late_heading_needs_its_goal_count() {
+        let late = |late_heading, late_heading_from_goals| RewardConfig { late_heading, late_heading_from_goals, ..Default::default() };
+        assert!(late(Some(1.0), Some(1)).validate().is_ok());
+        for (bad, key) in [
+            (late(Some(f64::INFINITY), Some(1)), "reward.late_heading"),
+            (late(Some(1.0), Some(0)), "reward.late_heading_from_goals"),
+            (late(Some(1.0), None), "reward.late_heading"),
+            (late(None, Some(1)), "reward.late_heading_from_goals"),
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains(key), "{e}");
+        }
     }
 
     #[test]

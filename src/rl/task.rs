@@ -73,6 +73,17 @@ impl TaskLogic {
         self.reward.scale
     }
 
+    /// Sets Eq. 5's `C` from now on (`reward.heading`, or
+    /// `reward.late_heading` once it applies).
+    pub fn set_heading(&mut self, c: f64) {
+        self.reward.heading = c;
+    }
+
+    /// Eq. 5's `C` in force.
+    pub fn heading(&self) -> f64 {
+        self.reward.heading
+    }
+
     /// Reward and end of episode for the state reached.
     pub fn judge(&self, f: &Features, contact: bool) -> Judgement {
         self.reward.judge(self.kind, f, contact)

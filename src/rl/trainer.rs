@@ -357,8 +357,10 @@ impl Trainer {
                 None => has_converged(&self.records),
             });
         }
-        let late = self.cfg.agent.exploration.late_end_from_goals;
-        self.agent.use_late_floor(late.is_some_and(|n| goals_so_far >= n as usize));
+        let from = |limit: Option<u32>| limit.is_some_and(|n| goals_so_far >= n as usize);
+        self.agent.use_late_floor(from(self.cfg.agent.exploration.late_end_from_goals));
+        let reward = &self.cfg.reward;
+        self.logic.set_heading(reward.late_heading.filter(|_| from(reward.late_heading_from_goals)).unwrap_or(reward.heading));
         let epsilon = self.agent.epsilon();
         let mut start = self.task.start;
         let spread = self.cfg.trainer.start_yaw_spread;

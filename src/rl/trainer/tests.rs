@@ -676,21 +676,30 @@ fn holds_end_after_the_goals_asked_for() {
     assert!(t.agent.holds_allowed());
 }
 
+/// `exploration.late_end` and `reward.late_heading` take over in the episode
+/// after the goal they name, each on its own count.
 #[test]
-fn the_late_floor_takes_over_at_its_goal() {
+fn late_switches_take_over_at_their_goals() {
     let mut cfg = small_cfg(Algorithm::ProDueling);
     cfg.agent.exploration.start = 0.0; // epsilon sits on its floor from the start
     cfg.agent.exploration.late_end = Some(0.02);
     cfg.agent.exploration.late_end_from_goals = Some(2);
     let after = crate::rl::AfterConvergence { epsilon_end: Some(0.1), from_goals: Some(1), ..Default::default() };
     cfg.agent.after_convergence = Some(after);
+    (cfg.reward.goal, cfg.reward.collision) = (0.0, 0.0); // returns are the heading term alone
+    (cfg.reward.late_heading, cfg.reward.late_heading_from_goals) = (Some(0.0), Some(3));
     let mut t = Trainer::new(cfg, small_task()).unwrap();
-    for episodes in 1..=3 {
+    let mut headings = Vec::new();
+    for episodes in 1..=4 {
         t.run(&mut small_env(), episodes, &mut |_| Ok(()), None).unwrap();
+        headings.push(t.logic.heading());
         t.records[episodes as usize - 1].outcome = Outcome::Goal; // as if it had reached the goal
     }
     let floors: Vec<f64> = t.records().iter().map(|r| r.epsilon).collect();
-    assert_eq!(floors, [0.05, 0.1, 0.02], "exploration.end, then after_convergence's, then late_end");
+    assert_eq!(floors, [0.05, 0.1, 0.02, 0.02], "exploration.end, then after_convergence's, then late_end");
+    assert_eq!(headings, [1.0, 1.0, 1.0, 0.0], "C, then late_heading from the episode after the 3rd goal");
+    assert!(t.records[..3].iter().any(|r| r.total_reward != 0.0), "C = 1 is paid before the switch");
+    assert_eq!(t.records[3].total_reward, 0.0, "and nothing after it");
 }
 
 /// `agent.after_convergence` takes over in the episode after the first
