@@ -287,6 +287,50 @@ mod tests {
         }
     }
 
+    /// The key paths of a YAML mapping's leaves (`reward.goal`, ...).
+    fn leaf_keys(v: &serde_yaml_ng::Value, prefix: &str, out: &mut Vec<String>) {
+        let serde_yaml_ng::Value::Mapping(m) = v else {
+            out.push(prefix.to_string());
+            return;
+        };
+        for (k, v) in m {
+            let k = k.as_str().unwrap_or("?");
+            leaf_keys(v, &if prefix.is_empty() { k.to_string() } else { format!("{prefix}.{k}") }, out);
+        }
+    }
+
+    /// A `final+X` screening row is the shipped configuration of its session
+    /// plus X. Keys left out take the paper's defaults, so a row that forgets
+    /// one measures something else than its name says: rows of sessions 19-22
+    /// left out `reward.goal` and ran with r_goal 200. Each row must set the
+    /// keys of `final.yaml` that every shipped configuration since session 12
+    /// has set (the rescue and `after_convergence` came later, and older rows
+    /// were written before them); it may give them other values.
+    #[test]
+    fn final_plus_rows_set_the_shipped_keys() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/ablation");
+        let yaml = |p: &Path| -> serde_yaml_ng::Value {
+            serde_yaml_ng::from_str(&std::fs::read_to_string(p).unwrap()).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+        };
+        let always = ["agent.gamma", "agent.n_step", "agent.replay.capacity", "agent.exploration.unit", "reward.goal"];
+        let mut shipped = Vec::new();
+        leaf_keys(&yaml(&root.join("final.yaml")), "", &mut shipped);
+        assert!(always.iter().all(|k| shipped.iter().any(|s| s == k)), "final.yaml has {shipped:?}");
+        let mut rows = 0;
+        for entry in std::fs::read_dir(root.join("screening")).unwrap() {
+            let path = entry.unwrap().path();
+            if !path.file_name().unwrap().to_string_lossy().starts_with("final+") {
+                continue;
+            }
+            let mut have = Vec::new();
+            leaf_keys(&yaml(&path), "", &mut have);
+            let missing: Vec<&&str> = always.iter().filter(|k| !have.iter().any(|h| h == *k)).collect();
+            assert!(missing.is_empty(), "{} leaves out {missing:?}, which final.yaml sets", path.display());
+            rows += 1;
+        }
+        assert!(rows >= 20, "only {rows} final+ rows");
+    }
+
     #[test]
     fn reward_default_follows_algorithm() {
         let dqn = RlConfig::from_yaml_str("agent: {algorithm: dqn}", Path::new("x.yaml")).unwrap();

@@ -18,6 +18,8 @@ agent:
     n_step: 5
     target_update_every: 500
     from_goals: 1
+reward:
+  goal: 1000.0
 trainer:
   hindsight_until_goals: 1
   hindsight_after_misses: 100

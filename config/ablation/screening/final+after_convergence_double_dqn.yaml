@@ -17,6 +17,8 @@ agent:
     target_update_every: 500
     from_goals: 1
     double_dqn: true
+reward:
+  goal: 1000.0
 trainer:
   hindsight_until_goals: 1
   hindsight_after_misses: 100

@@ -18,6 +18,8 @@ agent:
     target_update_every: 500
     from_goals: 1
     epsilon_end: 0.01
+reward:
+  goal: 1000.0
 trainer:
   hindsight_until_goals: 1
   hindsight_after_misses: 100

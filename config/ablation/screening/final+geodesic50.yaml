@@ -18,6 +18,9 @@ agent:
     target_update_every: 500
     from_goals: 1
 reward:
+  goal: 1000.0
   shaping: geodesic
   shaping_weight: 50.0
-# (no hindsight rescue: its relabelled goals have no geodesic field)
+trainer:                       # no hindsight rescue: its relabelled goals have no geodesic field
+  hindsight_until_goals: null
+  hindsight_after_misses: 100

@@ -20,6 +20,8 @@ agent:
     n_step: 5
     target_update_every: 500
     from_goals: 20
+reward:
+  goal: 1000.0
 trainer:
   hindsight_until_goals: 20
   hindsight_after_misses: 100

@@ -21,6 +21,8 @@ agent:
   after_convergence:
     from_goals: 20
     epsilon_end: 0.02
+reward:
+  goal: 1000.0
 trainer:
   hindsight_until_goals: 1
   hindsight_after_misses: 100
