@@ -68,6 +68,7 @@ agent:
     restart_after: null        # training episodes in a row without a goal after which epsilon starts
     restart_epsilon: 0.5       #   again from restart_epsilon (null: never; not in the paper; README,
                                #   "What the trap is")
+    restart_from_goals: null   # restart only once this many training episodes reached the goal (null: from the start)
     hold_max: null             # an exploratory action is held for n steps, P(n) ~ n^-hold_exponent on
     hold_exponent: 2.0         #   1..hold_max (Dabney et al. 2021; null: one step; not in the paper, README)
     hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays

@@ -55,6 +55,11 @@ pub struct EpsilonSchedule {
     pub restart_after: Option<u32>,
     /// Epsilon a restart starts from (default `0.5`).
     pub restart_epsilon: f64,
+    /// Restart only once this many training episodes have reached the goal
+    /// (default `null`: from the start). With a count, the restarts leave
+    /// the search for the first goals alone and act on a run that stops
+    /// reaching a goal it has learnt. Not in the paper.
+    pub restart_from_goals: Option<u32>,
     /// Temporally extended exploration (Dabney, Ostrovski and Barreto 2021,
     /// "Temporally-extended epsilon-greedy exploration"): an exploratory
     /// action is held for `n` steps, `n` drawn from a zeta distribution
@@ -106,6 +111,7 @@ impl Default for EpsilonSchedule {
             duration: 150,
             restart_after: None,
             restart_epsilon: 0.5,
+            restart_from_goals: None,
             hold_max: None,
             hold_exponent: 2.0,
             hold_keeps_share: false,
@@ -224,6 +230,9 @@ impl EpsilonSchedule {
         if self.restart_after == Some(0) {
             return Err(RlError::config("exploration.restart_after", 0, "must be > 0 (null: never)"));
         }
+        if self.restart_from_goals == Some(0) {
+            return Err(RlError::config("exploration.restart_from_goals", 0, "must be > 0 (null: from the start)"));
+        }
         if !(0.0..=1.0).contains(&self.restart_epsilon) {
             return Err(RlError::config("exploration.restart_epsilon", self.restart_epsilon, "must be in [0, 1]"));
         }
@@ -277,6 +286,8 @@ mod tests {
         assert!(!EpsilonSchedule::default().restarts_after(100), "no restart unless asked for");
         assert!(EpsilonSchedule { restart_after: Some(0), ..Default::default() }.validate().is_err());
         assert!(EpsilonSchedule { restart_epsilon: 1.5, ..Default::default() }.validate().is_err());
+        let e = EpsilonSchedule { restart_from_goals: Some(0), ..Default::default() }.validate().unwrap_err();
+        assert!(e.to_string().contains("exploration.restart_from_goals"), "{e}");
     }
 
     #[test]

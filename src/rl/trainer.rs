@@ -451,7 +451,11 @@ impl Trainer {
             steps_since_random: since_random,
         };
         self.records.push(rec.clone());
-        if self.cfg.agent.exploration.restarts_after(episodes_since_goal(&self.records)) {
+        let exploration = &self.cfg.agent.exploration;
+        let goals = || self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
+        if exploration.restarts_after(episodes_since_goal(&self.records))
+            && exploration.restart_from_goals.is_none_or(|n| goals() >= n as usize)
+        {
             self.agent.restart_exploration();
         }
         Ok(Some(rec))

@@ -129,7 +129,7 @@ fn episodes_without_a_goal_restart_exploration_across_a_resume() {
     // A goal out of reach in 8 steps: every episode times out.
     let task = Task { start: Pose2::new(-1.0, -1.0, 0.3), goal: [1.0, 1.0], max_steps: 8 };
     let env = || KinematicEnv::new(3.0, vec![]);
-    let mut a = Trainer::new(cfg, task).unwrap();
+    let mut a = Trainer::new(cfg.clone(), task).unwrap();
     a.set_checkpoint_path(Some(path.clone()));
     a.run(&mut env(), 4, &mut |_| Ok(()), None).unwrap();
     let mut b = Trainer::resume(&path).unwrap();
@@ -144,6 +144,16 @@ fn episodes_without_a_goal_restart_exploration_across_a_resume() {
     assert!((eps[4] - 0.5 * 0.9f64.powi(8)).abs() < 1e-12, "{eps:?}");
     assert_eq!(strip(a.records()), strip(b.records()));
     assert_same_agent(&a.agent, &b.agent);
+    // `restart_from_goals: 1`: no restart before the first goal, then the
+    // same count of misses from it.
+    cfg.agent.exploration.restart_from_goals = Some(1);
+    let mut c = Trainer::new(cfg, task).unwrap();
+    c.run(&mut env(), 4, &mut |_| Ok(()), None).unwrap();
+    c.records[0].outcome = Outcome::Goal; // as if episode 0 had reached the goal
+    c.run(&mut env(), 8, &mut |_| Ok(()), None).unwrap();
+    let eps: Vec<f64> = c.records().iter().map(|r| r.epsilon).collect();
+    assert!(eps[1..7].iter().all(|e| *e < 0.5), "no restart while the run had no goal, nor 3 misses after it: {eps:?}");
+    assert_eq!(eps[7], 0.5, "restarted after the 6th miss since the goal: {eps:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
