@@ -58,6 +58,8 @@ class PathValue(unittest.TestCase):
         self.assertAlmostEqual(share, 2 / 3)
         self.assertAlmostEqual(value, 25.75)
         self.assertAlmostEqual(wait, 2.0, msg="C / (1 - gamma)")
+        # Valued with another goal reward: 0.75 + 0.25 * 1000.
+        self.assertAlmostEqual(path_value.path_value(run, 1000.0)[3], 250.75)
         # A collision ends with r_collide: 1 + 0.5 * -1 - 0.5 * 200 = -99.5.
         run = write_run(self.root, "b", "collision", [(0, 0, 0), (0.5, 0, 0), (1.0, 0, 3.1)])
         self.assertAlmostEqual(path_value.path_value(run)[3], -99.5)
@@ -68,6 +70,12 @@ class PathValue(unittest.TestCase):
         with contextlib.redirect_stdout(text):
             self.assertEqual(path_value.main([good]), 0)
         self.assertIn("| %s | 1 | 100 %% | goal | 101.0 | 2.0 |" % good, text.getvalue())
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            self.assertEqual(path_value.main(["--r-goal", "many", good]), 2)
+        text = io.StringIO()
+        with contextlib.redirect_stdout(text):
+            self.assertEqual(path_value.main(["--r-goal", "10", good]), 0)
+        self.assertIn("| goal | 11.0 |", text.getvalue())
         broken = write_run(self.root, "c", "goal", [(0, 0, 0)])
         err = io.StringIO()
         with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
