@@ -71,4 +71,27 @@ impl RlError {
             reason: reason.to_string(),
         }
     }
+
+    /// Checks a value that applies from a run's Nth goal on and its count,
+    /// set both or neither (`reward.late_heading` with
+    /// `late_heading_from_goals`, ...): `valid` says which values are
+    /// allowed, `rule` says it in the error.
+    pub fn check_from_goals(
+        (key, value): (&str, Option<f64>),
+        valid: impl Fn(f64) -> bool,
+        rule: &str,
+        (goals_key, goals): (&str, Option<u32>),
+    ) -> Result<(), Self> {
+        if let Some(v) = value.filter(|v| !valid(*v)) {
+            return Err(Self::config(key, v, rule));
+        }
+        if goals == Some(0) {
+            return Err(Self::config(goals_key, 0, "must be > 0 or null"));
+        }
+        match (value, goals) {
+            (Some(v), None) => Err(Self::config(key, v, &format!("needs {goals_key}"))),
+            (None, Some(n)) => Err(Self::config(goals_key, n, &format!("needs {key}"))),
+            _ => Ok(()),
+        }
+    }
 }

@@ -195,19 +195,12 @@ impl RewardConfig {
         if !(self.shaping_weight.is_finite() && self.shaping_weight >= 0.0) {
             return Err(RlError::config("reward.shaping_weight", self.shaping_weight, "must be >= 0"));
         }
-        if let Some(c) = self.late_heading.filter(|c| !c.is_finite()) {
-            return Err(RlError::config("reward.late_heading", c, "must be finite or null"));
-        }
-        if self.late_heading_from_goals == Some(0) {
-            return Err(RlError::config("reward.late_heading_from_goals", 0, "must be > 0 or null"));
-        }
-        if self.late_heading.is_some() != self.late_heading_from_goals.is_some() {
-            let (key, value) = match self.late_heading {
-                Some(c) => ("reward.late_heading", c.to_string()),
-                None => ("reward.late_heading_from_goals", format!("{:?}", self.late_heading_from_goals)),
-            };
-            return Err(RlError::config(key, value, "needs the other of late_heading and late_heading_from_goals"));
-        }
+        RlError::check_from_goals(
+            ("reward.late_heading", self.late_heading),
+            f64::is_finite,
+            "must be finite or null",
+            ("reward.late_heading_from_goals", self.late_heading_from_goals),
+        )?;
         if !(self.scale.is_finite() && self.scale > 0.0) {
             return Err(RlError::config("reward.scale", self.scale, "must be > 0"));
         }

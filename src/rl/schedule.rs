@@ -242,19 +242,12 @@ impl EpsilonSchedule {
         if let Some(t) = self.temperature.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(RlError::config("exploration.temperature", t, "must be a number > 0 or null"));
         }
-        if let Some(e) = self.late_end.filter(|e| !(0.0..=1.0).contains(e)) {
-            return Err(RlError::config("exploration.late_end", e, "must be in [0, 1] or null"));
-        }
-        if self.late_end_from_goals == Some(0) {
-            return Err(RlError::config("exploration.late_end_from_goals", 0, "must be > 0 or null"));
-        }
-        if self.late_end.is_some() != self.late_end_from_goals.is_some() {
-            let (key, value) = match self.late_end {
-                Some(e) => ("exploration.late_end", e.to_string()),
-                None => ("exploration.late_end_from_goals", format!("{:?}", self.late_end_from_goals)),
-            };
-            return Err(RlError::config(key, value, "needs the other of late_end and late_end_from_goals"));
-        }
+        RlError::check_from_goals(
+            ("exploration.late_end", self.late_end),
+            |e| (0.0..=1.0).contains(&e),
+            "must be in [0, 1] or null",
+            ("exploration.late_end_from_goals", self.late_end_from_goals),
+        )?;
         if !(self.hold_exponent.is_finite() && self.hold_exponent > 0.0) {
             return Err(RlError::config("exploration.hold_exponent", self.hold_exponent, "must be a number > 0"));
         }
