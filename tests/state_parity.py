@@ -102,6 +102,9 @@ class StateParity(unittest.TestCase):
             state.state_config({"sectors": 0})
         with self.assertRaises(ValueError):
             state.reward_config({"kynd": "paper"})
+        # The trainer's schedule of C is not the environment's to apply.
+        with self.assertRaisesRegex(ValueError, "reward.late_heading = 0.5: a trainer schedule"):
+            state.reward_config({"late_heading": 0.5, "late_heading_from_goals": 1})
 
 
 if __name__ == "__main__":

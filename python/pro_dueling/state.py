@@ -36,6 +36,8 @@ REWARD_DEFAULTS = {
     "scale": 0.005,
     "shaping": "none",
     "shaping_weight": 10.0,
+    "late_heading": None,
+    "late_heading_from_goals": None,
 }
 ACTION_DEFAULTS = {"linear_speed": 0.15, "angular_speeds": [-1.5, -0.75, 0.0, 0.75, 1.5]}
 MAX_STEPS_DEFAULT = 400
@@ -124,6 +126,11 @@ def reward_config(section=None):
         raise ValueError("reward.collision_rays = %r: not one of scan, state" % (c["collision_rays"],))
     if c["kind"] is not None and c["kind"] not in REWARD_KINDS:
         raise ValueError("reward.kind = %r: not one of paper, sparse" % c["kind"])
+    if c["late_heading"] is not None or c["late_heading_from_goals"] is not None:
+        # A schedule of the trainer (C from a run's Nth goal on): an
+        # environment has no run whose goals it could count.
+        raise ValueError("reward.late_heading = %r: a trainer schedule, not supported by the gym env (set it null)"
+                         % (c["late_heading"],))
     return c
 
 
