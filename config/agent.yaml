@@ -1,7 +1,7 @@
 # Learner configuration (src/rl), what train.launch, the train_*.launch files,
 # pd_train_sim and scripts/experiment.sh use unless given another file.
 # Unknown keys are errors. A missing key takes its built-in default, which is
-# the paper's protocol read literally (config/agent_paper.yaml); the seven
+# the paper's protocol read literally (config/agent_paper.yaml); the ten
 # values marked "NOT THE PAPER'S" below differ from it, for the reasons and
 # measurements in the README ("Where we differ from the paper"): the paper's
 # value is in each comment, and `config:=.../agent_paper.yaml` (launch files)
@@ -65,19 +65,19 @@ agent:
     end: 0.05
     decay: 0.999               # per unit (exponential): Table II's "attenuation factor" 0.999, per step
     duration: 150              # units from start to end (linear)
-    restart_after: null        # training episodes in a row without a goal after which epsilon starts
-    restart_epsilon: 0.5       #   again from restart_epsilon (null: never; not in the paper; README,
-                               #   "What the trap is")
-    restart_from_goals: null   # restart only once this many training episodes reached the goal (null: from the start)
-    hold_max: null             # an exploratory action is held for n steps, P(n) ~ n^-hold_exponent on
-    hold_exponent: 2.0         #   1..hold_max (Dabney et al. 2021; null: one step; not in the paper, README)
+    restart_after: 10          # NOT THE PAPER'S (null: never): training episodes in a row without a goal after
+    restart_epsilon: 0.5       #   which epsilon starts again from restart_epsilon (README, "Where we differ")
+    restart_from_goals: 20     #   ... only once this many training episodes reached the goal (null: from the start)
+    hold_max: 50               # NOT THE PAPER'S (null: one step): an exploratory action is held for n steps,
+    hold_exponent: 2.0         #   P(n) ~ n^-hold_exponent on 1..hold_max (Dabney et al. 2021; README, "Where we differ")
     hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays
                                #   the share of exploratory steps (false: Dabney et al.'s epsilon per start)
-    hold_until_goals: null     # hold only until this many training episodes reached the goal (null: always)
+    hold_until_goals: 20       #   hold only until this many training episodes reached the goal (null: always)
+    hold_from_goals: null      #   hold only once this many training episodes reached the goal (null: from the start)
     temperature: null          # exploratory actions drawn from softmax(Q / T) of the acting network, not uniformly
                                #   (Boltzmann exploration; null: uniform, the paper's; measured, not shipped, README)
-    late_end: null             # epsilon's floor once late_end_from_goals training episodes reached the goal, in place
-    late_end_from_goals: null  #   of end and after_convergence.epsilon_end (null: no change; not in the paper; README)
+    late_end: 0.02             # NOT THE PAPER'S (null: end throughout): epsilon's floor once late_end_from_goals
+    late_end_from_goals: 20    #   training episodes reached the goal, in place of end and after_convergence.epsilon_end
 
 state:
   sectors: 12                  # 12 sector minima ...

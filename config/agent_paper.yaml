@@ -63,6 +63,7 @@ agent:
     hold_keeps_share: false    # true: holds start with probability epsilon / mean hold, so that epsilon stays
                                #   the share of exploratory steps (false: Dabney et al.'s epsilon per start)
     hold_until_goals: null     # hold only until this many training episodes reached the goal (null: always)
+    hold_from_goals: null      #   hold only once this many training episodes reached the goal (null: from the start)
     temperature: null          # exploratory actions drawn from softmax(Q / T) of the acting network, not uniformly
                                #   (Boltzmann exploration; null: uniform, the paper's; measured, not shipped, README)
     late_end: null             # epsilon's floor once late_end_from_goals training episodes reached the goal, in place

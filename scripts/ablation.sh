@@ -29,8 +29,9 @@ while [ $# -gt 0 ]; do
 done
 if ((${#rows[@]} == 0)); then
   rows=(paper paper+eps_step paper+n_step3 paper+replay100k paper+goal1000 paper+after_convergence paper+hindsight
+        paper+holds paper+late_floor paper+restart
         final final-eps_step final-n_step3 final-replay100k final-goal1000 final-after_convergence final-from_goals
-        final-hindsight)
+        final-hindsight final-holds final-late_floor final-restart)
 fi
 for r in "${rows[@]}"; do
   [ -f "$here/config/ablation/$r.yaml" ] || { echo "ablation.sh: no config/ablation/$r.yaml" >&2; exit 2; }

@@ -1,4 +1,4 @@
-# Ablation row (scripts/ablation.sh): the shipped configuration with the after-convergence switch made at convergence (18 of 20 episodes in a row reached the goal) instead of after the first goal: the shipped configuration of session 15
+# Ablation row (scripts/ablation.sh): the shipped configuration with the after-convergence switch made at convergence (18 of 20 episodes in a row reached the goal) instead of after the first goal
 # Keys not given take the built-in defaults, the paper's literal reading (config/agent_paper.yaml).
 agent:
   gamma: 0.99
@@ -8,6 +8,13 @@ agent:
   exploration:
     unit: step
     decay: 0.999
+    hold_max: 50
+    hold_until_goals: 20
+    late_end: 0.02
+    late_end_from_goals: 20
+    restart_after: 10
+    restart_epsilon: 0.5
+    restart_from_goals: 20
   after_convergence:
     n_step: 5
     target_update_every: 500

@@ -8,6 +8,13 @@ agent:
   exploration:
     unit: step
     decay: 0.999
+    hold_max: 50
+    hold_until_goals: 20
+    late_end: 0.02
+    late_end_from_goals: 20
+    restart_after: 10
+    restart_epsilon: 0.5
+    restart_from_goals: 20
   after_convergence:
     n_step: 5
     target_update_every: 500

@@ -224,12 +224,13 @@ mod tests {
         assert_eq!(cfg.resolved().reward.kind, Some(RewardKind::Paper));
     }
 
-    /// The shipped configuration is the paper's plus exactly the seven
+    /// The shipped configuration is the paper's plus exactly the ten
     /// changes the README lists under "Where we differ from the paper"; the
-    /// ablation row `final` and the screening row whose runs the README's
-    /// results reuse (`final+hindsight1_after100`) are the same configuration.
+    /// ablation row `final` and the screening row it was chosen as
+    /// (`final+hold50_until20+late_eps0.02_from20+restart10_from20`) are the
+    /// same configuration.
     #[test]
-    fn shipped_config_is_the_paper_plus_seven_named_changes() {
+    fn shipped_config_is_the_paper_plus_ten_named_changes() {
         use crate::rl::schedule::DecayUnit;
         let text = include_str!("../../config/agent.yaml");
         let cfg = RlConfig::from_yaml_str(text, Path::new("config/agent.yaml")).unwrap();
@@ -237,6 +238,13 @@ mod tests {
         want.agent.gamma = 0.99;
         want.agent.exploration.unit = DecayUnit::Step;
         want.agent.exploration.decay = 0.999;
+        want.agent.exploration.hold_max = Some(50);
+        want.agent.exploration.hold_until_goals = Some(20);
+        want.agent.exploration.late_end = Some(0.02);
+        want.agent.exploration.late_end_from_goals = Some(20);
+        want.agent.exploration.restart_after = Some(10);
+        want.agent.exploration.restart_epsilon = 0.5;
+        want.agent.exploration.restart_from_goals = Some(20);
         want.agent.n_step = 3;
         want.agent.replay.capacity = 100_000;
         want.reward.goal = 1000.0;
@@ -253,8 +261,8 @@ mod tests {
         let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
         assert_eq!(row, want);
         let row = RlConfig::from_yaml_str(
-            include_str!("../../config/ablation/screening/final+hindsight1_after100.yaml"),
-            Path::new("final+hindsight1_after100.yaml"),
+            include_str!("../../config/ablation/screening/final+hold50_until20+late_eps0.02_from20+restart10_from20.yaml"),
+            Path::new("final+hold50_until20+late_eps0.02_from20+restart10_from20.yaml"),
         )
         .unwrap();
         assert_eq!(row, want);

@@ -79,6 +79,13 @@ pub struct EpsilonSchedule {
     /// reached the goal, plain epsilon-greedy after (default `null`: for
     /// the whole run). The trainer decides at each episode's start.
     pub hold_until_goals: Option<u32>,
+    /// Hold exploratory actions only once this many training episodes have
+    /// reached the goal (default `null`: from the start). With `1` the search
+    /// for the first goal is plain epsilon-greedy, the run without holds
+    /// draw for draw up to its first goal: holds before it led a held-out U
+    /// run into the heading-reward trap (README, session 23). The trainer
+    /// decides at each episode's start. Not in the paper.
+    pub hold_from_goals: Option<u32>,
     /// Temperature `T` of the exploratory draw (default `null`: uniform over
     /// the actions, the paper's epsilon-greedy). When set, an exploratory
     /// action is drawn with probability proportional to `exp(Q(s, a) / T)`
@@ -116,6 +123,7 @@ impl Default for EpsilonSchedule {
             hold_exponent: 2.0,
             hold_keeps_share: false,
             hold_until_goals: None,
+            hold_from_goals: None,
             temperature: None,
             late_end: None,
             late_end_from_goals: None,
@@ -238,6 +246,18 @@ impl EpsilonSchedule {
         }
         if self.hold_max == Some(0) {
             return Err(RlError::config("exploration.hold_max", 0, "must be > 0 (null: one step)"));
+        }
+        if self.hold_from_goals == Some(0) {
+            return Err(RlError::config("exploration.hold_from_goals", 0, "must be > 0 (null: from the start)"));
+        }
+        if let (Some(from), Some(until)) = (self.hold_from_goals, self.hold_until_goals) {
+            if from >= until {
+                return Err(RlError::config(
+                    "exploration.hold_from_goals",
+                    from,
+                    &format!("must be below exploration.hold_until_goals ({until}), or no episode holds"),
+                ));
+            }
         }
         if let Some(t) = self.temperature.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(RlError::config("exploration.temperature", t, "must be a number > 0 or null"));

@@ -365,7 +365,9 @@ impl Trainer {
         let mut start = self.task.start;
         let spread = self.cfg.trainer.start_yaw_spread;
         let before = |limit: Option<u32>| limit.map_or(true, |n| goals_so_far < n as usize);
-        self.agent.allow_holds(before(self.cfg.agent.exploration.hold_until_goals));
+        let exploration = &self.cfg.agent.exploration;
+        let holds_begun = exploration.hold_from_goals.map_or(true, |n| goals_so_far >= n as usize);
+        self.agent.allow_holds(holds_begun && before(exploration.hold_until_goals));
         if spread > 0.0 && before(self.cfg.trainer.start_yaw_until_goals) {
             start.yaw = wrap_angle(start.yaw + self.agent.draw_symmetric(spread));
         }
