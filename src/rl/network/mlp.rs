@@ -254,11 +254,14 @@ fn column_sums(rows: usize, width: usize, d: &[f32], out: &mut [f32]) {
 
 /// ReLU backward: zero the gradient where the activation was not positive
 /// (PyTorch also uses 0 as the derivative at exactly 0).
+///
+/// Written as a select that stores every element, not as a conditional
+/// store: the compiler then vectorises it, and the branch on whether a unit
+/// was active (about half of them are) is gone. That branch cost about 8 %
+/// of a training run (`perf`, session 24). The values are the same.
 fn relu_mask(n: usize, act: &[f32], grad: &mut [f32]) {
     for (g, &a) in grad[..n].iter_mut().zip(&act[..n]) {
-        if a <= 0.0 {
-            *g = 0.0;
-        }
+        *g = if a <= 0.0 { 0.0 } else { *g };
     }
 }
 
