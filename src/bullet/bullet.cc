@@ -164,6 +164,30 @@ struct RobotContactCallback : public btCollisionWorld::ContactResultCallback {
   const btCollisionObject* robot;
   rust::Vec<ContactPoint>* out;
   std::size_t added = 0;
+  // The robot's bounding box (world frame) at the tested pose.
+  btVector3 robot_lo, robot_hi;
+
+  // A static plane (the ground) has an infinite bounding box, so the
+  // broadphase hands it to every contact test, and Bullet builds and runs a
+  // compound-versus-plane algorithm for it each time, about 5 % of a training
+  // run (`perf`, session 24). Where the robot's whole bounding box lies above
+  // the plane by more than a tenth of a millimetre, no point of the robot can
+  // be below it, so there is no overlap to report: skip it. A robot resting on
+  // or in a plane (no ground clearance) is still tested.
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    if (!ContactResultCallback::needsCollision(proxy)) return false;
+    const auto* object = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+    const btCollisionShape* shape = object->getCollisionShape();
+    if (shape->getShapeType() != STATIC_PLANE_PROXYTYPE) return true;
+    const auto* plane = static_cast<const btStaticPlaneShape*>(shape);
+    const btTransform& t = object->getWorldTransform();
+    const btVector3 n = t.getBasis() * plane->getPlaneNormal();
+    const btScalar c = plane->getPlaneConstant() + n.dot(t.getOrigin());
+    // The box corner lowest along the normal.
+    const btVector3 lowest(n.x() >= 0 ? robot_lo.x() : robot_hi.x(), n.y() >= 0 ? robot_lo.y() : robot_hi.y(),
+                           n.z() >= 0 ? robot_lo.z() : robot_hi.z());
+    return !(n.dot(lowest) - c > btScalar(1e-4));
+  }
 
   btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int,
                            const btCollisionObjectWrapper* w1, int, int) override {
@@ -407,6 +431,7 @@ std::size_t World::contact_test(rust::Vec<ContactPoint>& out) {
   RobotContactCallback cb;
   cb.robot = &impl_->robot;
   cb.out = &out;
+  impl_->robot_shape->getAabb(impl_->robot.getWorldTransform(), cb.robot_lo, cb.robot_hi);
   impl_->world.contactTest(&impl_->robot, cb);
   return cb.added;
 }

@@ -342,6 +342,52 @@ mod tests {
     }
 
     #[test]
+    fn robot_touches_a_plane_only_where_it_reaches_it() {
+        // The contact test skips a plane the robot's box lies wholly above
+        // (bullet.cc, needsCollision); every plane it reaches is still tested.
+        let mut w = BulletWorld::new().unwrap();
+        let ground = w
+            .add_static(&Primitive::Plane { normal: [0.0, 0.0, 1.0] }, &Pose::IDENTITY)
+            .unwrap();
+        let wall = w
+            .add_static(&Primitive::Plane { normal: [-1.0, 0.0, 0.0] }, &at(1.0, 0.0, 0.0))
+            .unwrap();
+        let robot = Primitive::Cylinder {
+            radius: 0.1,
+            half_length: 0.1,
+        };
+        w.add_robot_part(&robot, &at(0.0, 0.0, 0.1)).unwrap();
+        let mut contacts = Vec::new();
+        let deepest = |contacts: &[Contact], o: ObjectHandle| {
+            contacts
+                .iter()
+                .filter(|c| c.object == o)
+                .map(|c| c.depth)
+                .fold(0.0, f64::max)
+        };
+        // Lifted 5 mm, in the open: nothing.
+        w.set_robot_pose(&at(0.0, 0.0, 0.005)).unwrap();
+        w.robot_contacts(&mut contacts);
+        assert!(contacts.is_empty(), "{contacts:?}");
+        // Sunk 2 cm into the ground.
+        w.set_robot_pose(&at(0.0, 0.0, -0.02)).unwrap();
+        w.robot_contacts(&mut contacts);
+        let d = deepest(&contacts, ground);
+        assert!((d - 0.02).abs() < 2e-3, "ground depth {d}");
+        assert_eq!(deepest(&contacts, wall), 0.0);
+        // Resting on it (no clearance): tested, and no overlap.
+        w.set_robot_pose(&at(0.0, 0.0, 0.0)).unwrap();
+        w.robot_contacts(&mut contacts);
+        assert!(deepest(&contacts, ground) < 1e-3, "{contacts:?}");
+        // Lifted, 3 cm into the wall plane at x = 1 (normal -x).
+        w.set_robot_pose(&at(0.93, 0.0, 0.005)).unwrap();
+        w.robot_contacts(&mut contacts);
+        let d = deepest(&contacts, wall);
+        assert!((d - 0.03).abs() < 2e-3, "wall depth {d}");
+        assert_eq!(deepest(&contacts, ground), 0.0);
+    }
+
+    #[test]
     fn bad_input_is_an_error_not_a_crash() {
         let mut w = BulletWorld::new().unwrap();
         assert!(w
