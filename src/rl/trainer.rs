@@ -454,9 +454,9 @@ impl Trainer {
         };
         self.records.push(rec.clone());
         let exploration = &self.cfg.agent.exploration;
-        let goals = || self.records.iter().filter(|r| r.outcome == Outcome::Goal).count();
+        let goals = goals_so_far + usize::from(rec.outcome == Outcome::Goal);
         if exploration.restarts_after(episodes_since_goal(&self.records))
-            && exploration.restart_from_goals.is_none_or(|n| goals() >= n as usize)
+            && exploration.restart_from_goals.is_none_or(|n| goals >= n as usize)
         {
             self.agent.restart_exploration();
         }
