@@ -263,6 +263,15 @@ impl BulletWorld {
 mod tests {
     use super::*;
 
+    /// A 0.1 m-radius, 0.2 m-tall cylinder standing on the robot's origin.
+    fn add_small_robot(w: &mut BulletWorld) {
+        let robot = Primitive::Cylinder {
+            radius: 0.1,
+            half_length: 0.1,
+        };
+        w.add_robot_part(&robot, &at(0.0, 0.0, 0.1)).unwrap();
+    }
+
     fn at(x: f64, y: f64, z: f64) -> Pose {
         Pose::new([x, y, z], [0.0, 0.0, 0.0, 1.0])
     }
@@ -324,11 +333,7 @@ mod tests {
                 &at(1.0, 0.0, 0.25),
             )
             .unwrap();
-        let robot = Primitive::Cylinder {
-            radius: 0.1,
-            half_length: 0.1,
-        };
-        w.add_robot_part(&robot, &at(0.0, 0.0, 0.1)).unwrap();
+        add_small_robot(&mut w);
         let mut contacts = Vec::new();
         w.set_robot_pose(&at(0.0, 0.0, 0.0)).unwrap();
         w.robot_contacts(&mut contacts);
@@ -352,11 +357,7 @@ mod tests {
         let wall = w
             .add_static(&Primitive::Plane { normal: [-1.0, 0.0, 0.0] }, &at(1.0, 0.0, 0.0))
             .unwrap();
-        let robot = Primitive::Cylinder {
-            radius: 0.1,
-            half_length: 0.1,
-        };
-        w.add_robot_part(&robot, &at(0.0, 0.0, 0.1)).unwrap();
+        add_small_robot(&mut w);
         let mut contacts = Vec::new();
         let deepest = |contacts: &[Contact], o: ObjectHandle| {
             contacts
