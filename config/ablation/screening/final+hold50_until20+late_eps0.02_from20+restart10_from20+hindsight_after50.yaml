@@ -3,8 +3,10 @@
 # with the hindsight rescue acting after 50 goal-less training episodes in a
 # row instead of 100 (trainer.hindsight_after_misses: 50). Aimed at held-out
 # U seed 18, whose holds before the first goal lead it into the heading-reward
-# trap: the rescue acts at episode 101 and its first goal comes at 143. A run
-# that finds its goal within 50 episodes is the shipped run, bit for bit.
+# trap: with the shipped file the rescue acts at episode 101 and its first goal
+# comes at 143. A run that finds its goal within 50 episodes is the shipped run,
+# bit for bit. Measured on seeds 1-30 and, for seeds 1-10, on the other noise
+# draw (add --sim-seed-offset 100); not shipped (it costs mixed2 on seeds 21-30).
 #   bash scripts/experiment.sh --jobs 2 --algorithms pro_dueling \
 #     --seeds "1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20" \
 #     --config config/ablation/screening/final+hold50_until20+late_eps0.02_from20+restart10_from20+hindsight_after50.yaml --out DIR
