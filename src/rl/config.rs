@@ -148,6 +148,13 @@ pub struct TrainerConfig {
     /// the first episode on). A rescue for runs caught in the trap that
     /// leaves runs which find the goal sooner as they are.
     pub hindsight_after_misses: u32,
+    /// Relabel ([`Self::hindsight_until_goals`]) also once this many
+    /// training episodes in a row since the last goal have ended by timeout,
+    /// even before [`Self::hindsight_after_misses`] misses (default `null`:
+    /// misses only). A timeout is the trap's signature, a network that
+    /// wanders without touching anything; a run still searching collides
+    /// now and then, breaks the streak and keeps the later rescue.
+    pub hindsight_after_timeouts: Option<u32>,
     /// Store a training episode's last transition at a timeout as terminal,
     /// so that its target does not bootstrap (default `false`: a timeout is
     /// a truncation, Pardo et al. 2018, and bootstraps, as in ROBOTIS'
@@ -175,6 +182,7 @@ impl Default for TrainerConfig {
             start_yaw_until_goals: None,
             hindsight_until_goals: None,
             hindsight_after_misses: 0,
+            hindsight_after_timeouts: None,
             timeout_terminal: false,
         }
     }
@@ -197,6 +205,13 @@ impl TrainerConfig {
                 "trainer.start_yaw_spread",
                 self.start_yaw_spread,
                 "must be a number of radians in [0, pi]",
+            ));
+        }
+        if self.hindsight_after_timeouts == Some(0) {
+            return Err(RlError::config(
+                "trainer.hindsight_after_timeouts",
+                0,
+                "must be > 0 (null: the rescue waits for hindsight_after_misses misses only)",
             ));
         }
         if self.checkpoint_every == 0 {

@@ -112,6 +112,20 @@ pub fn episodes_since_goal(records: &[EpisodeRecord]) -> u32 {
     u32::try_from(n).unwrap_or(u32::MAX)
 }
 
+/// The most training episodes in a row that ended by timeout since the
+/// last one that reached the goal (among all of them when none did): the
+/// signature of the heading-reward trap, a network that wanders without
+/// touching anything (README, "What the trap is"), where a search still
+/// ends in collisions now and then.
+pub fn timeouts_in_a_row_since_goal(records: &[EpisodeRecord]) -> u32 {
+    let (mut longest, mut run) = (0usize, 0usize);
+    for r in records.iter().rev().take_while(|r| r.outcome != Outcome::Goal) {
+        run = if r.outcome == Outcome::Timeout { run + 1 } else { 0 };
+        longest = longest.max(run);
+    }
+    u32::try_from(longest).unwrap_or(u32::MAX)
+}
+
 /// The fewest mean steps of the evaluations in which every run reached the
 /// goal (`None` when there is none).
 pub fn fewest_goal_steps(evals: &[EvalPoint]) -> Option<f64> {

@@ -7,7 +7,7 @@ use super::agent::Agent;
 use super::config::{RlConfig, HINDSIGHT_COLLISION_BACK};
 use super::env::{Observation, RobotEnv};
 use super::outcome::Outcome;
-use super::record::{episodes_since_goal, fewest_goal_steps, has_converged, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
+use super::record::{episodes_since_goal, fewest_goal_steps, has_converged, timeouts_in_a_row_since_goal, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
 use super::checkpoint::{Restored, Saved};
 use super::reward::Shaping;
 use super::state::wrap_angle;
@@ -374,8 +374,10 @@ impl Trainer {
         let obs = env.reset(start, goal)?;
         self.logic.observe(&obs, goal, &mut self.state)?;
         // The observations and actions a hindsight episode replays.
-        let hindsight = self.cfg.trainer.hindsight_until_goals.is_some_and(|n| goals_so_far < n as usize)
-            && episodes_since_goal(&self.records) >= self.cfg.trainer.hindsight_after_misses;
+        let rescue = &self.cfg.trainer;
+        let hindsight = rescue.hindsight_until_goals.is_some_and(|n| goals_so_far < n as usize)
+            && (episodes_since_goal(&self.records) >= rescue.hindsight_after_misses
+                || rescue.hindsight_after_timeouts.is_some_and(|k| timeouts_in_a_row_since_goal(&self.records) >= k));
         let mut trace: Vec<Observation> = Vec::new();
         let mut taken: Vec<usize> = Vec::new();
         if hindsight {

@@ -449,6 +449,15 @@ mod tests {
         assert_eq!(rl::episodes_since_goal(&records), 0);
         records.extend((31..43).map(|e| rec(e, rl::Outcome::Timeout)));
         assert_eq!(rl::episodes_since_goal(&records), 12);
+        // The trap's signature: the longest streak of timeouts since the last goal.
+        assert_eq!(rl::timeouts_in_a_row_since_goal(&records), 12);
+        records.push(rec(43, rl::Outcome::Collision));
+        records.extend((44..49).map(|e| rec(e, rl::Outcome::Timeout)));
+        assert_eq!(rl::timeouts_in_a_row_since_goal(&records), 12, "a collision ends a streak, not the longest");
+        records.push(rec(49, rl::Outcome::Goal));
+        records.extend((50..53).map(|e| rec(e, rl::Outcome::Timeout)));
+        assert_eq!(rl::timeouts_in_a_row_since_goal(&records), 3, "streaks before the last goal do not count");
+        assert_eq!(rl::timeouts_in_a_row_since_goal(&records[..30]), 0, "collisions only");
         let spoken: Vec<u32> = (0..=350).filter(|&n| trap_warning(n).is_some()).collect();
         assert_eq!(spoken, [100, 200, 300]);
         let line = trap_warning(200).unwrap();

@@ -775,6 +775,36 @@ fn hindsight_after_misses_leaves_the_run_alone_until_then() {
     assert!(b.agent().replay().len() > a.agent().replay().len(), "the 4th missed episode stored twice");
 }
 
+/// With `hindsight_after_timeouts`, the rescue starts after that many
+/// timeouts in a row, before `hindsight_after_misses` misses, and until
+/// then the run is the run without the streak rule, bit for bit. In an
+/// empty 8 m arena 1.8 m of driving (60 steps of 0.2 s at 0.15 m/s)
+/// reaches neither the goal 2.8 m away nor a wall 3 m away: every episode
+/// times out.
+#[test]
+fn hindsight_after_timeouts_starts_the_rescue_on_a_streak_only() {
+    let mut misses = small_cfg(Algorithm::ProDueling);
+    misses.trainer.hindsight_until_goals = Some(1);
+    misses.trainer.hindsight_after_misses = 100;
+    let mut streak = misses.clone();
+    streak.trainer.hindsight_after_timeouts = Some(2);
+    let open = || KinematicEnv::new(8.0, vec![]);
+    let mut a = Trainer::new(misses.clone(), small_task()).unwrap();
+    let mut b = Trainer::new(streak.clone(), small_task()).unwrap();
+    a.run(&mut open(), 2, &mut |_| Ok(()), None).unwrap();
+    b.run(&mut open(), 2, &mut |_| Ok(()), None).unwrap();
+    assert!(a.records().iter().all(|r| r.outcome == Outcome::Timeout), "{:?}", strip(a.records()));
+    assert_eq!(strip(a.records()), strip(b.records()));
+    assert_same_agent(a.agent(), b.agent());
+    // The 3rd episode follows 2 timeouts in a row: relabelled, long before 100 misses.
+    a.run(&mut open(), 3, &mut |_| Ok(()), None).unwrap();
+    b.run(&mut open(), 3, &mut |_| Ok(()), None).unwrap();
+    assert!(b.agent().replay().len() > a.agent().replay().len(), "the 3rd timeout stored twice");
+    streak.trainer.hindsight_after_timeouts = Some(0);
+    let e = Trainer::new(streak, small_task()).unwrap_err().to_string();
+    assert!(e.contains("trainer.hindsight_after_timeouts") && e.contains("must be > 0"), "{e}");
+}
+
 /// Each record says where its episode ended and how many actions came
 /// after its last random one: with epsilon 1 the last action is always
 /// random (0), with epsilon 0 none is (`None`), and in between the count
