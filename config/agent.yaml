@@ -124,5 +124,8 @@ trainer:
                                #   as if the goal had been where it ended (hindsight relabelling, Andrychowicz et
                                #   al. 2017, "final"); a run that finds its goal sooner is untouched.
                                #   hindsight_until_goals: null: never (the paper's)
+  hindsight_after_timeouts: 20 #   NOT THE PAPER'S (session 27): the rescue also starts once 20 training episodes
+                               #   in a row timed out with no goal yet, the trap's signature (a network wandering
+                               #   without touching anything; a search still collides now and then); null: misses only
   timeout_terminal: false      # true: a timeout's last transition is stored as terminal (no bootstrap past the step
                                #   limit); false: a truncation (Pardo et al. 2018; ROBOTIS too); measured, README

@@ -9,7 +9,7 @@
 # ROW names a file config/ablation/ROW.yaml (default: all of them, in the
 # order below). Two kinds of rows: `paper+X` is the paper's protocol read
 # literally plus one change X; `final-X` is the shipped config/agent.yaml
-# minus change X. Runs that finished before are kept (experiment.sh resumes),
+# minus change X (session 23's file, without session 27's streak trigger). Runs that finished before are kept (experiment.sh resumes),
 # so an interrupted study continues where it stopped.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

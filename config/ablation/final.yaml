@@ -1,4 +1,6 @@
-# Ablation row (scripts/ablation.sh): the shipped config/agent.yaml
+# Ablation row (scripts/ablation.sh): the shipped configuration of session 23, the one the ablation measured; the
+# shipped config/agent.yaml adds trainer.hindsight_after_timeouts: 20 (session 27), which acts in none of this row's 20 runs
+# on seeds 1-5 (none has 20 timeouts in a row before its first goal), so they are the shipped file's runs too.
 # Keys not given take the built-in defaults, the paper's literal reading (config/agent_paper.yaml).
 agent:
   gamma: 0.99

@@ -240,10 +240,12 @@ mod tests {
     }
 
     /// The shipped configuration is the paper's plus exactly the ten
-    /// changes the README lists under "Where we differ from the paper"; the
-    /// ablation row `final` and the screening row it was chosen as
-    /// (`final+hold50_until20+late_eps0.02_from20+restart10_from20`) are the
-    /// same configuration.
+    /// changes the README lists under "Where we differ from the paper" (the
+    /// hindsight rescue's row names both of its triggers); it is the
+    /// screening row `final+hindsight_after_timeouts20`, and without the
+    /// streak trigger it is the ablation row `final` and the screening row
+    /// session 23 chose it as
+    /// (`final+hold50_until20+late_eps0.02_from20+restart10_from20`).
     #[test]
     fn shipped_config_is_the_paper_plus_ten_named_changes() {
         use crate::rl::schedule::DecayUnit;
@@ -272,15 +274,26 @@ mod tests {
             });
         want.trainer.hindsight_until_goals = Some(1);
         want.trainer.hindsight_after_misses = 100;
+        want.trainer.hindsight_after_timeouts = Some(20);
         assert_eq!(cfg, want);
-        let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
+        let row = RlConfig::from_yaml_str(
+            include_str!("../../config/ablation/screening/final+hindsight_after_timeouts20.yaml"),
+            Path::new("final+hindsight_after_timeouts20.yaml"),
+        )
+        .unwrap();
         assert_eq!(row, want);
+        // Session 23's file, which the ablation and the screening row it was
+        // chosen as measured: the shipped one without session 27's streak rule.
+        let mut session23 = want.clone();
+        session23.trainer.hindsight_after_timeouts = None;
+        let row = RlConfig::from_yaml_str(include_str!("../../config/ablation/final.yaml"), Path::new("final.yaml")).unwrap();
+        assert_eq!(row, session23);
         let row = RlConfig::from_yaml_str(
             include_str!("../../config/ablation/screening/final+hold50_until20+late_eps0.02_from20+restart10_from20.yaml"),
             Path::new("final+hold50_until20+late_eps0.02_from20+restart10_from20.yaml"),
         )
         .unwrap();
-        assert_eq!(row, want);
+        assert_eq!(row, session23);
         let paper = RlConfig::from_yaml_str(include_str!("../../config/ablation/paper.yaml"), Path::new("paper.yaml")).unwrap();
         assert_eq!(paper, RlConfig::default());
     }

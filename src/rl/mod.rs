@@ -62,4 +62,4 @@ pub use sim_env::{SimEnv, SimEnvConfig};
 pub use state::{StateBuilder, StateConfig};
 pub use task::{Task, TaskLogic};
 pub use record::{episodes_since_goal, fewest_goal_steps, has_converged, timeouts_in_a_row_since_goal, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
-pub use trainer::{shaping_field, Trainer};
+pub use trainer::{hindsight_due, shaping_field, Trainer};

@@ -4,7 +4,7 @@
 //! the end; resume from a checkpoint; greedy evaluation.
 
 use super::agent::Agent;
-use super::config::{RlConfig, HINDSIGHT_COLLISION_BACK};
+use super::config::{RlConfig, TrainerConfig, HINDSIGHT_COLLISION_BACK};
 use super::env::{Observation, RobotEnv};
 use super::outcome::Outcome;
 use super::record::{episodes_since_goal, fewest_goal_steps, has_converged, timeouts_in_a_row_since_goal, EpisodeRecord, EvalPoint, EvalResult, Progress, RunEnd};
@@ -47,6 +47,18 @@ pub fn shaping_field(cfg: &RlConfig, world: &World, goal: [f64; 2], robot_radius
         Shaping::None => None,
         Shaping::Geodesic => Some(Arc::new(GeodesicField::to_goal(world, goal, robot_radius, 0.05, None))),
     }
+}
+
+/// Whether the next training episode is relabelled too (the hindsight
+/// rescue, [`TrainerConfig::hindsight_until_goals`]), after these records:
+/// fewer goals than `hindsight_until_goals`, and `hindsight_after_misses`
+/// misses in a row or `hindsight_after_timeouts` timeouts in a row since
+/// the last goal.
+pub fn hindsight_due(cfg: &TrainerConfig, records: &[EpisodeRecord]) -> bool {
+    let goals = records.iter().filter(|r| r.outcome == Outcome::Goal).count();
+    cfg.hindsight_until_goals.is_some_and(|n| goals < n as usize)
+        && (episodes_since_goal(records) >= cfg.hindsight_after_misses
+            || cfg.hindsight_after_timeouts.is_some_and(|k| timeouts_in_a_row_since_goal(records) >= k))
 }
 
 fn dist(a: &Pose2, b: &Pose2) -> f64 {
@@ -374,10 +386,7 @@ impl Trainer {
         let obs = env.reset(start, goal)?;
         self.logic.observe(&obs, goal, &mut self.state)?;
         // The observations and actions a hindsight episode replays.
-        let rescue = &self.cfg.trainer;
-        let hindsight = rescue.hindsight_until_goals.is_some_and(|n| goals_so_far < n as usize)
-            && (episodes_since_goal(&self.records) >= rescue.hindsight_after_misses
-                || rescue.hindsight_after_timeouts.is_some_and(|k| timeouts_in_a_row_since_goal(&self.records) >= k));
+        let hindsight = hindsight_due(&self.cfg.trainer, &self.records);
         let mut trace: Vec<Observation> = Vec::new();
         let mut taken: Vec<usize> = Vec::new();
         if hindsight {

@@ -110,10 +110,28 @@ pub fn trap_warning(since_goal: u32) -> Option<String> {
              trap (Eq. 5 pays +C for any heading within 90 degrees of the goal, so it can wander with the goal \
              ahead until it first reaches it; README, \"What the trap is\"); the run goes on (with \
              trainer.hindsight_until_goals set, as shipped, it also stores each missed episode relabelled \
-             with the goal where it ended, from trainer.hindsight_after_misses misses in a row on) and may \
+             with the goal where it ended, from trainer.hindsight_after_misses misses or \
+             trainer.hindsight_after_timeouts timeouts in a row on) and may \
              still leave it, or train again with another seed"
         )
     })
+}
+
+/// The line that says the hindsight rescue begins with the next episode
+/// (`trainer.hindsight_until_goals`), and which of its triggers started it.
+pub fn rescue_line(cfg: &rl::TrainerConfig, records: &[rl::EpisodeRecord]) -> String {
+    let misses = rl::episodes_since_goal(records);
+    let why = match cfg.hindsight_after_timeouts {
+        Some(k) if misses < cfg.hindsight_after_misses && rl::timeouts_in_a_row_since_goal(records) >= k => {
+            format!("{k} training episodes in a row timed out (trainer.hindsight_after_timeouts)")
+        }
+        _ => format!("{misses} training episodes in a row missed the goal (trainer.hindsight_after_misses)"),
+    };
+    format!(
+        "hindsight rescue from episode {} on: {why}, the heading-reward trap's sign (README, \"What the trap is\"); \
+         each missed episode is also stored as if the goal had been where it ended, until a goal",
+        records.len() + 1
+    )
 }
 
 /// The run directory a launch file uses: `<root>/runs/<task>_<algorithm>_seed<seed>`.
@@ -245,6 +263,9 @@ impl TrainingRun {
         let mut evals = self.trainer.evals().to_vec();
         let keep_within = self.trainer.config().trainer.keep_within;
         let mut since_goal = rl::episodes_since_goal(self.trainer.records());
+        let rescue = self.trainer.config().trainer.clone();
+        let mut records = self.trainer.records().to_vec();
+        let mut rescuing = rl::hindsight_due(&rescue, &records);
         let run = &mut self.run;
         let mut on_progress = |p: rl::Progress<'_>| -> Result<(), RlError> {
             let r = match p {
@@ -275,6 +296,12 @@ impl TrainingRun {
             if let Some(line) = trap_warning(since_goal) {
                 console.warn(&line);
             }
+            records.push(r.clone());
+            let due = rl::hindsight_due(&rescue, &records);
+            if due && !rescuing {
+                console.info(&rescue_line(&rescue, &records));
+            }
+            rescuing = due;
             if console.stop_requested() {
                 stop.store(true, Ordering::Relaxed);
             }
@@ -425,7 +452,8 @@ mod tests {
     }
 
     /// The trap warning counts from the last goal, also across a resume
-    /// (from the records), and speaks at 100, 200, ... episodes without one.
+    /// (from the records), and speaks at 100, 200, ... episodes without one;
+    /// the rescue line names the trigger that started the rescue.
     #[test]
     fn a_hundred_episodes_without_a_goal_bring_the_trap_warning() {
         let rec = |episode, outcome| rl::EpisodeRecord {
@@ -460,6 +488,21 @@ mod tests {
         assert_eq!(rl::timeouts_in_a_row_since_goal(&records[..30]), 0, "collisions only");
         let spoken: Vec<u32> = (0..=350).filter(|&n| trap_warning(n).is_some()).collect();
         assert_eq!(spoken, [100, 200, 300]);
+        // The rescue line: 30 collisions, a goal, 12 timeouts.
+        let twelve = &records[..43];
+        let mut cfg = rl::TrainerConfig { hindsight_until_goals: Some(2), hindsight_after_misses: 100, ..Default::default() };
+        assert!(!rl::hindsight_due(&cfg, twelve), "12 misses, not 100");
+        cfg.hindsight_after_timeouts = Some(12);
+        assert!(rl::hindsight_due(&cfg, twelve), "12 timeouts in a row");
+        let line = rescue_line(&cfg, twelve);
+        assert!(line.contains("from episode 44 on") && line.contains("12 training episodes in a row timed out"), "{line}");
+        cfg.hindsight_after_timeouts = Some(13);
+        assert!(!rl::hindsight_due(&cfg, twelve));
+        cfg.hindsight_after_misses = 12;
+        assert!(rescue_line(&cfg, twelve).contains("12 training episodes in a row missed the goal"));
+        assert!(!rl::hindsight_due(&cfg, &records), "two goals: the rescue is over");
+        cfg.hindsight_until_goals = None;
+        assert!(!rl::hindsight_due(&cfg, twelve), "no rescue configured");
         let line = trap_warning(200).unwrap();
         assert!(line.contains("no goal in the last 200 training episodes") && line.contains("What the trap is"), "{line}");
     }
