@@ -128,7 +128,7 @@ pub fn rescue_line(cfg: &rl::TrainerConfig, records: &[rl::EpisodeRecord]) -> St
         _ => format!("{misses} training episodes in a row missed the goal (trainer.hindsight_after_misses)"),
     };
     format!(
-        "hindsight rescue from episode {} on: {why}, the heading-reward trap's sign (README, \"What the trap is\"); \
+        "hindsight rescue from episode {} on: {why}, a sign of the heading-reward trap (README, \"What the trap is\"); \
          each missed episode is also stored as if the goal had been where it ended, until a goal",
         records.len() + 1
     )

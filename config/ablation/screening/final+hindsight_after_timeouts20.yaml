@@ -1,4 +1,4 @@
-# Screening row of the README ("What we measured on the way", session 27):
+# Screening row of the README ("What changed in session 27"), shipped as config/agent.yaml:
 # the shipped configuration of session 23 (config/ablation/final.yaml) with
 # the hindsight rescue also starting after 20 training episodes in a row that
 # ended by timeout with no goal yet (trainer.hindsight_after_timeouts: 20),
@@ -6,8 +6,8 @@
 # trap's signature (a network that wanders without touching anything); a run
 # still searching collides now and then. Of the 120 runs of that file on
 # seeds 1-30 (the first 150 episodes), only held-out U seed 18 has such a
-# streak before its first goal (22, at episodes 38-59); every other run is
-# the shipped run, bit for bit.
+# streak before its first goal (22, at episodes 41-62); every other run is
+# session 23's, bit for bit. Seeds 31-40, run after the choice: U seed 38 only.
 #   bash scripts/experiment.sh --jobs 2 --algorithms pro_dueling --seeds "1 2 3 4 5 6 7 8 9 10" \
 #     --config config/ablation/screening/final+hindsight_after_timeouts20.yaml --out DIR
 # Keys not given take the built-in defaults, the paper's literal reading.
