@@ -129,8 +129,12 @@ pub fn rescue_line(cfg: &rl::TrainerConfig, records: &[rl::EpisodeRecord]) -> St
     };
     format!(
         "hindsight rescue from episode {} on: {why}, a sign of the heading-reward trap (README, \"What the trap is\"); \
-         each missed episode is also stored as if the goal had been where it ended, until a goal",
-        records.len() + 1
+         each missed episode is also stored as if the goal had been where it ended, until {}",
+        records.len() + 1,
+        match cfg.hindsight_until_goals.unwrap_or(0) {
+            1 => "a training episode reaches the goal".to_string(),
+            n => format!("{n} training episodes have reached the goal"),
+        }
     )
 }
 
@@ -496,6 +500,7 @@ mod tests {
         assert!(rl::hindsight_due(&cfg, twelve), "12 timeouts in a row");
         let line = rescue_line(&cfg, twelve);
         assert!(line.contains("from episode 44 on") && line.contains("12 training episodes in a row timed out"), "{line}");
+        assert!(line.ends_with("until 2 training episodes have reached the goal"), "{line}");
         cfg.hindsight_after_timeouts = Some(13);
         assert!(!rl::hindsight_due(&cfg, twelve));
         cfg.hindsight_after_misses = 12;
