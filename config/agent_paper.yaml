@@ -108,4 +108,5 @@ trainer:
                                # (null: the whole run)
   hindsight_until_goals: null  # missed episodes stored again with the goal where they ended (HER, Andrychowicz
   hindsight_after_misses: 0    #   et al. 2017) until this many goals, once this many misses in a row; null: never
+  hindsight_after_timeouts: null #  ... or once this many timeouts in a row (null: misses only; ours: 20)
   timeout_terminal: false      # true: a timeout's last transition is stored as terminal (not in the paper, README)
