@@ -42,11 +42,11 @@ ros_passed=$passed; ros_failed=$failed
 # Python through scripts/env.sh, one test each: gazebo_msgs, the Python
 # state and reward (python/pro_dueling/state.py) against the Rust ones
 # (tests/fixtures/state_parity.json, checked by tests/state_parity.rs), and
-# scripts/episode_ends.py on a made-up experiment, scripts/path_value.py on
-# made-up run directories.
+# scripts/episode_ends.py on a made-up experiment, scripts/path_value.py and
+# scripts/first_goals.py on made-up run directories.
 echo "== python (scripts/env.sh) =="
 py_passed=0; py_failed=0
-for t in python_env state_parity episode_ends path_value; do
+for t in python_env state_parity episode_ends path_value first_goals; do
   if bash scripts/env.sh /usr/bin/python3 "tests/$t.py" 2>&1 | tee "$logs/$t.log"; then
     py_passed=$((py_passed + 1))
   else
